@@ -1,0 +1,187 @@
+// The command line as a user runs it: exit codes, --help, --json keys, and bad-input messages.
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kVehicles = TRAILERCERT_VEHICLES_DIR;
+const std::string kTruck = kVehicles + "/truck-dolly-trailer.yaml";
+
+struct CliRun {
+  int code;
+  std::string out;
+  std::string err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path scratch() {
+  static const fs::path dir = [] {
+    fs::path d = fs::temp_directory_path() / ("trailercert-cli-" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+CliRun run(const std::string& args) {
+  const fs::path out = scratch() / "stdout", err = scratch() / "stderr";
+  const std::string cmd = std::string(TRAILERCERT_CLI) + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+}
+
+std::string write_vehicle(const std::string& name, const std::string& yaml) {
+  const fs::path p = scratch() / name;
+  std::ofstream(p) << yaml;
+  return p.string();
+}
+
+TEST(Cli, HelpOnEverySubcommand) {
+  for (const char* sub : {"", "model", "model info", "model equilibrium", "model linearize"}) {
+    const CliRun r = run(std::string(sub) + " --help");
+    EXPECT_EQ(r.code, 0) << sub;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;
+  }
+  EXPECT_EQ(run("--version").code, 0);
+}
+
+TEST(Cli, UsageErrorsExitTwo) {
+  EXPECT_EQ(run("").code, 2);
+  EXPECT_EQ(run("frobnicate").code, 2);
+  EXPECT_EQ(run("model equilibrium " + kTruck).code, 2);  // --curvature missing
+  const CliRun dir = run("model linearize " + kTruck + " --curvature 0 --direction sideways");
+  EXPECT_EQ(dir.code, 2);
+  EXPECT_NE(dir.err.find("--direction"), std::string::npos);
+  EXPECT_NE(dir.err.find("sideways"), std::string::npos);
+  const CliRun nan = run("model equilibrium " + kTruck + " --curvature nan");
+  EXPECT_EQ(nan.code, 2);
+  EXPECT_TRUE(nan.out.empty());
+}
+
+TEST(Cli, InfoJson) {
+  const CliRun r = run("model info " + kTruck + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["num_trailers"], 2);
+  EXPECT_NEAR(j["max_curvature"].get<double>(), std::tan(0.7854) / 4.6, 1e-12);
+  EXPECT_NEAR(j["equilibrium_curvature_limit"].get<double>(), 1 / std::sqrt(3.9 * 3.9 + 64 - 1.7 * 1.7), 1e-12);
+  EXPECT_EQ(j["state"].size(), 5u);
+  // Forward every eigenvalue has re <= 0; backward one has re = 1/L2 > 0.
+  double fwd_max = -1, bwd_max = -1;
+  for (const auto& e : j["straight_path_eigenvalues"]["forward"]) fwd_max = std::max(fwd_max, e["re"].get<double>());
+  for (const auto& e : j["straight_path_eigenvalues"]["backward"]) bwd_max = std::max(bwd_max, e["re"].get<double>());
+  EXPECT_LE(fwd_max, 1e-12);
+  EXPECT_NEAR(bwd_max, 1 / 3.9, 1e-12);
+  // Text output names the vehicle; the bicycle has no trailer limit.
+  const CliRun text = run("model info " + kTruck);
+  EXPECT_EQ(text.code, 0);
+  EXPECT_NE(text.out.find("full-scale truck"), std::string::npos);
+  const auto bike = nlohmann::json::parse(run("model info " + kVehicles + "/bicycle.yaml --json").out);
+  EXPECT_TRUE(bike["equilibrium_curvature_limit"].is_null());
+}
+
+TEST(Cli, EquilibriumJsonAndNegativeAnswer) {
+  const CliRun r = run("model equilibrium " + kTruck + " --curvature 0.05 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j.contains("beta2") && j.contains("beta3"));
+  // The closed form of ../shared/reference/models.md section 2.
+  const double r1 = 1 / 0.05, r2 = std::sqrt(r1 * r1 + 1.7 * 1.7 - 3.9 * 3.9), r3 = std::sqrt(r2 * r2 - 64);
+  EXPECT_NEAR(j["beta2"].get<double>(), std::atan(1.7 / r1) + std::atan(3.9 / r2), 1e-12);
+  EXPECT_NEAR(j["beta3"].get<double>(), std::atan(8.0 / r3), 1e-12);
+
+  const CliRun none = run("model equilibrium " + kTruck + " --curvature 0.2 --json");
+  EXPECT_EQ(none.code, 1);
+  EXPECT_TRUE(none.out.empty());
+  EXPECT_NE(none.err.find("no circular equilibrium"), std::string::npos);
+}
+
+TEST(Cli, LinearizeJsonStraightPath) {
+  for (const char* dir : {"forward", "backward"}) {
+    const double d = std::string(dir) == "forward" ? 1 : -1;
+    const CliRun r = run("model linearize " + kTruck + " --curvature 0 --direction " + dir + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    ASSERT_EQ(j["A"].size(), 4u);
+    ASSERT_EQ(j["A"][0].size(), 4u);
+    ASSERT_EQ(j["B"].size(), 4u);
+    EXPECT_EQ(j["state"], nlohmann::json({"z3", "theta3", "beta3", "beta2"}));
+    EXPECT_EQ(j["input"], "kappa_error");
+    EXPECT_NEAR(j["A"][0][1].get<double>(), d, 1e-15);
+    EXPECT_NEAR(j["A"][2][2].get<double>(), -d / 8.0, 1e-15);
+    EXPECT_NEAR(j["A"][3][3].get<double>(), -d / 3.9, 1e-15);
+    EXPECT_NEAR(j["B"][2][0].get<double>(), -d * 1.7 / 3.9, 1e-15);
+    EXPECT_NEAR(j["B"][3][0].get<double>(), d * (3.9 + 1.7) / 3.9, 1e-15);
+  }
+  const CliRun curved = run("model linearize " + kTruck + " --curvature -0.08 --direction backward --json");
+  ASSERT_EQ(curved.code, 0);
+  EXPECT_LT(nlohmann::json::parse(curved.out)["beta2"].get<double>(), 0.0);
+  EXPECT_EQ(run("model linearize " + kTruck + " --curvature 0.12 --direction backward").code, 1);
+}
+
+// Every class of bad vehicle file: exit 2, a message naming file, field, value and rule, and
+// nothing on stdout.
+TEST(Cli, BadVehicleFilesExitTwoWithMessage) {
+  const std::string truck = "truck: {wheelbase: 4.6, hitch_offset: 1.7, max_steering_angle: 0.7854, max_steering_rate: 0.8}\n";
+  struct Case {
+    const char* file;
+    std::string yaml;
+    std::string expect;  // field = value: rule
+  };
+  const std::vector<Case> cases = {
+      {"missing.yaml", "name: x\n" + std::string("trailers: []\n"), "truck = <missing>: is required"},
+      {"nan.yaml", "name: x\n" + truck + "trailers:\n  - {name: d, length: .nan, hitch_offset: 0}\n",
+       "trailers[0].length = '.nan': must be a finite number"},
+      {"text.yaml", "name: x\ntruck: {wheelbase: long, hitch_offset: 1, max_steering_angle: 0.5, max_steering_rate: 1}\n",
+       "truck.wheelbase = 'long': must be a number"},
+      {"negative.yaml", "name: x\n" + truck + "trailers:\n  - {name: d, length: -3, hitch_offset: 0}\n",
+       "trailers[0].length = -3: must be > 0"},
+      {"rate.yaml", "name: x\ntruck: {wheelbase: 4, hitch_offset: 1, max_steering_angle: 0.5, max_steering_rate: -1}\n",
+       "truck.max_steering_rate = -1: must be >= 0"},
+      {"angle.yaml", "name: x\ntruck: {wheelbase: 4, hitch_offset: 1, max_steering_angle: 1.6, max_steering_rate: 1}\n",
+       "truck.max_steering_angle = 1.6: must lie in (0, pi/2)"},
+      {"degenerate.yaml", "name: x\n" + truck + "trailers:\n  - {name: d, length: 1e200, hitch_offset: 0}\n",
+       "circular equilibrium configurations is empty"},
+      {"broken.yaml", "name: x\ntruck: {wheelbase: 4\n", "must be valid YAML"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = write_vehicle(c.file, c.yaml);
+    for (const char* cmd : {"model info ", "model equilibrium --curvature 0.01 ", "model linearize --curvature 0 --direction forward "}) {
+      const CliRun r = run(std::string(cmd) + path + " --json");
+      EXPECT_EQ(r.code, 2) << c.file << " " << cmd;
+      EXPECT_TRUE(r.out.empty()) << c.file;
+      EXPECT_NE(r.err.find(path), std::string::npos) << c.file << ": " << r.err;
+      EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.file << ": " << r.err;
+    }
+  }
+  const CliRun missing_file = run("model info /nonexistent.yaml");
+  EXPECT_EQ(missing_file.code, 2);
+  EXPECT_NE(missing_file.err.find("/nonexistent.yaml"), std::string::npos);
+}
+
+TEST(Cli, UnknownKeyWarnsOnStderr) {
+  const std::string path = write_vehicle(
+      "extra.yaml",
+      "name: x\ncolor: blue\ntruck: {wheelbase: 4, hitch_offset: 1, max_steering_angle: 0.5, max_steering_rate: 1}\n");
+  const CliRun r = run("model info " + path + " --json");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.err.find("warning"), std::string::npos);
+  EXPECT_NE(r.err.find("color"), std::string::npos);
+  EXPECT_TRUE(nlohmann::json::parse(r.out).is_object());
+}
+
+}  // namespace

@@ -1,0 +1,6 @@
+cmake_minimum_required(VERSION 3.25)
+project(trailercert_consumer LANGUAGES CXX)
+find_package(trailercert 0.1 REQUIRED)
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE trailercert::models)
+target_compile_definitions(consumer PRIVATE VEHICLES_DIR="${trailercert_VEHICLES_DIR}")
