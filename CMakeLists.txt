@@ -25,6 +25,7 @@ include(TrailercertWarnings)
 include(TrailercertDependencies)
 
 add_subdirectory(models)
+add_subdirectory(synthesis)
 add_subdirectory(tools)
 
 if(TRAILERCERT_BUILD_TESTS)

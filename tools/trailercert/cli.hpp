@@ -40,4 +40,7 @@ void print_json(const nlohmann::json& j);
 // Registers `trailercert model ...`.  `exit_code` receives the command's result code.
 void add_model_commands(CLI::App& app, int& exit_code);
 
+// Registers `trailercert sdp solve`.
+void add_sdp_commands(CLI::App& app, int& exit_code);
+
 }  // namespace trailercert::cli

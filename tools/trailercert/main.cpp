@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   app.footer("Exit codes: 0 ok, 1 negative answer, 2 bad input or usage, 3 internal failure.");
   int exit_code = cli::kOk;
   cli::add_model_commands(app, exit_code);
+  cli::add_sdp_commands(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,2 @@
+# synthesis/: controller design.  sdp/ is self-contained (Eigen + CHOLMOD only).
+add_subdirectory(sdp)

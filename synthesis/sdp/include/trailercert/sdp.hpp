@@ -1,0 +1,167 @@
+// trailercert::sdp — our primal–dual interior-point solver for block-diagonal semidefinite
+// programs.  Self-contained: Eigen and CHOLMOD only, nothing else of trailercert.
+//
+// The standard form is SDPA's (docs/sdp.md has the derivations):
+//
+//   primal   minimize   cᵀx                      over x ∈ Rᵐ (free: never split into ±)
+//            subject to Z = Σᵢ xᵢ Fᵢ − F₀ ⪰ 0      (Z block-diagonal: PSD blocks, an LP block)
+//   dual     maximize   ⟨F₀, Y⟩
+//            subject to ⟨Fᵢ, Y⟩ = cᵢ (i = 1..m),   Y ⪰ 0
+//
+// The primal is the LMI problem synthesis writes (x are the decision variables); the dual is
+// the equality form.  "primal infeasible" means no x makes the LMI hold, exactly as SDPA names
+// it (SDPLIB's infp1); the certificate is a Y ⪰ 0 with ⟨Fᵢ, Y⟩ = 0 and ⟨F₀, Y⟩ = 1.
+//
+// Use:
+//   trailercert::sdp::Problem problem = trailercert::sdp::read_sdpa("file.dat-s");
+//   trailercert::sdp::Settings settings;            // settings.IsValid(&why) before use
+//   trailercert::sdp::Result r = trailercert::sdp::solve(problem, settings);
+//   if (r.info.status == Status::solved) use(r.solution.x);
+//   std::cout << r.info.FullReport();
+//
+// Method: homogeneous self-dual embedding, Nesterov–Todd scaling, Mehrotra predictor–corrector,
+// exact step to the boundary of every block, every iterate confirmed by Cholesky; the Schur
+// complement is assembled block by block from the sparse Fᵢ and factored densely (Eigen) or
+// sparsely (CHOLMOD) with regularization and iterative refinement.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <iosfwd>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+namespace trailercert::sdp {
+
+// ---------------------------------------------------------------------------------- problem
+
+enum class BlockKind { psd, lp };  // lp: a diagonal block, i.e. n nonnegative scalars
+
+struct Block {
+  BlockKind kind = BlockKind::psd;
+  int dim = 0;  // n: an n×n PSD matrix, or n LP scalars
+};
+
+// One nonzero of the upper triangle (row ≤ col, 0-based) of block `block` of F_matrix
+// (matrix 0 is F₀, matrix i ≥ 1 multiplies xᵢ).
+struct Entry {
+  int matrix = 0;
+  int block = 0;
+  int row = 0;
+  int col = 0;
+  double value = 0.0;
+};
+
+struct Problem {
+  int num_variables = 0;        // m
+  std::vector<Block> blocks;    // the block structure of Z and Y
+  Eigen::VectorXd c;            // the primal objective, size m
+  std::vector<Entry> entries;   // F₀..Fₘ, any order, each (matrix, block, row, col) at most once
+
+  // Adds Fₖ[block](row, col) = Fₖ[block](col, row) = value; row/col may be given in either order.
+  void add(int matrix, int block, int row, int col, double value);
+
+  // Empty when the problem is well formed; otherwise a message naming the rule broken.
+  [[nodiscard]] std::string validate() const;
+};
+
+// A malformed problem or file.  `line` is 1-based, 0 when not from a file.
+class FormatError : public std::runtime_error {
+ public:
+  FormatError(std::string source, long line, const std::string& reason);
+  const std::string& source() const { return source_; }
+  long line() const { return line_; }
+
+ private:
+  std::string source_;
+  long line_;
+};
+
+// SDPA sparse format (.dat-s).  The reader accepts the usual punctuation ({ } ( ) ,), comment
+// lines before the header, entries in either triangle; it rejects wrong counts, out-of-range
+// indices, non-numbers, non-finite values, truncated files and an entry given twice (also as
+// its mirror), each with the line number.  The writer round-trips every double exactly.
+Problem read_sdpa(const std::string& path);
+Problem parse_sdpa(const std::string& text, const std::string& source_name = "<text>");
+std::string format_sdpa(const Problem& problem);
+void write_sdpa(const Problem& problem, const std::string& path);  // atomic: temp + rename
+
+// --------------------------------------------------------------------------------- settings
+
+enum class LinearSolver { automatic, dense, sparse };  // Schur complement factorization
+
+struct Settings {
+  double tolerance = 1e-8;             // all six DIMACS errors below this: solved
+  double inaccurate_tolerance = 1e-6;  // ... below this when progress stops: solved-inaccurate
+  double infeasibility_tolerance = 1e-8;  // certificate residual, relative to its objective
+  int max_iterations = 100;
+  double time_limit_seconds = 0.0;     // 0: none
+  double step_fraction = 0.99;         // fraction of the step to the boundary
+  LinearSolver linear_solver = LinearSolver::automatic;
+  double sparse_density_threshold = 0.2;  // automatic: CHOLMOD when the Schur pattern is sparser
+  int verbosity = 0;                   // 0 silent, 1 a line per iteration on the log stream
+
+  // True when usable; otherwise false and *reason (if given) names the field, value and rule.
+  bool IsValid(std::string* reason = nullptr) const;
+};
+
+// ----------------------------------------------------------------------------------- result
+
+enum class Status {
+  solved,
+  solved_inaccurate,
+  primal_infeasible,   // the LMI has no solution; Solution::primal_infeasibility_certificate
+  dual_infeasible,     // the primal is unbounded;  Solution::dual_infeasibility_certificate
+  max_iterations,
+  time_limit,
+  numerical_error,
+};
+std::string to_string(Status status);  // "solved", "solved-inaccurate", "primal-infeasible", …
+
+struct Solution {
+  Eigen::VectorXd x;               // primal variables
+  std::vector<Eigen::MatrixXd> Z;  // primal slack Σ xᵢFᵢ − F₀ per block (LP blocks: diagonal)
+  std::vector<Eigen::MatrixXd> Y;  // dual matrix per block (LP blocks: diagonal)
+  // Set with primal_infeasible: Y ⪰ 0, ⟨F₀,Y⟩ = 1, ‖(⟨Fᵢ,Y⟩)ᵢ‖ ≤ residual.
+  std::vector<Eigen::MatrixXd> primal_infeasibility_certificate;
+  // Set with dual_infeasible: cᵀx = −1 and Σ xᵢFᵢ ⪰ 0 up to the residual.
+  Eigen::VectorXd dual_infeasibility_certificate;
+  double certificate_residual = 0.0;
+};
+
+struct Info {
+  Status status = Status::numerical_error;
+  double primal_objective = 0.0;  // cᵀx
+  double dual_objective = 0.0;    // ⟨F₀, Y⟩
+  // The six DIMACS errors, CSDP's normalization (1 + max-norm), in order: dual-equality
+  // infeasibility, λmin(Y), LMI residual, λmin(Z), objective gap, complementarity ⟨Z,Y⟩.
+  std::array<double, 6> dimacs{};
+  int iterations = 0;
+  double seconds = 0.0;           // wall time of solve()
+  double schur_seconds = 0.0;     // forming the Schur complement
+  double factor_seconds = 0.0;    // factoring and solving it
+  double step_seconds = 0.0;      // scaling, directions, step lengths, Cholesky checks
+  bool sparse_schur = false;      // CHOLMOD was used
+  std::string message;            // why it stopped, in words
+
+  std::string FullReport() const;
+};
+
+struct Result {
+  Solution solution;
+  Info info;
+};
+
+// Solves `problem`.  Throws std::invalid_argument when the settings are invalid or the problem
+// is malformed; numerical trouble is reported in info.status, never thrown.
+Result solve(const Problem& problem, const Settings& settings = {}, std::ostream* log = nullptr);
+
+// The six DIMACS errors (Info::dimacs) of a candidate (x, Z, Y) for `problem`.
+std::array<double, 6> dimacs_errors(const Problem& problem, const Eigen::VectorXd& x,
+                                    const std::vector<Eigen::MatrixXd>& Z,
+                                    const std::vector<Eigen::MatrixXd>& Y);
+
+}  // namespace trailercert::sdp

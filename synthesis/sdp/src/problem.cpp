@@ -1,0 +1,289 @@
+// Problem validation and the SDPA sparse format (.dat-s): reader and writer.
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <tuple>
+
+#include "trailercert/sdp.hpp"
+
+namespace trailercert::sdp {
+
+namespace {
+
+std::string describe_location(const std::string& source, long line) {
+  return line > 0 ? source + ":" + std::to_string(line) : source;
+}
+
+std::string shortest(double v) {
+  char buffer[32];
+  auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return std::string(buffer, r.ptr);
+}
+
+}  // namespace
+
+FormatError::FormatError(std::string source, long line, const std::string& reason)
+    : std::runtime_error(describe_location(source, line) + ": " + reason),
+      source_(std::move(source)),
+      line_(line) {}
+
+void Problem::add(int matrix, int block, int row, int col, double value) {
+  if (row > col) std::swap(row, col);
+  entries.push_back({matrix, block, row, col, value});
+}
+
+std::string Problem::validate() const {
+  if (num_variables < 0) return "num_variables = " + std::to_string(num_variables) + " must be >= 0";
+  if (c.size() != num_variables)
+    return "c has " + std::to_string(c.size()) + " entries, must have num_variables = " +
+           std::to_string(num_variables);
+  for (int i = 0; i < num_variables; ++i)
+    if (!std::isfinite(c[i])) return "c[" + std::to_string(i) + "] = " + shortest(c[i]) + " must be finite";
+  for (std::size_t k = 0; k < blocks.size(); ++k)
+    if (blocks[k].dim <= 0)
+      return "blocks[" + std::to_string(k) + "].dim = " + std::to_string(blocks[k].dim) + " must be >= 1";
+  std::vector<std::tuple<int, int, int, int>> keys;
+  keys.reserve(entries.size());
+  for (std::size_t e = 0; e < entries.size(); ++e) {
+    const Entry& t = entries[e];
+    const std::string where = "entries[" + std::to_string(e) + "]";
+    if (t.matrix < 0 || t.matrix > num_variables)
+      return where + ".matrix = " + std::to_string(t.matrix) + " must be in [0, " + std::to_string(num_variables) + "]";
+    if (t.block < 0 || t.block >= static_cast<int>(blocks.size()))
+      return where + ".block = " + std::to_string(t.block) + " must be in [0, " + std::to_string(blocks.size()) + ")";
+    const Block& b = blocks[static_cast<std::size_t>(t.block)];
+    if (t.row < 0 || t.col < t.row || t.col >= b.dim)
+      return where + " (row " + std::to_string(t.row) + ", col " + std::to_string(t.col) +
+             ") must satisfy 0 <= row <= col < " + std::to_string(b.dim);
+    if (b.kind == BlockKind::lp && t.row != t.col)
+      return where + " is off the diagonal of LP block " + std::to_string(t.block);
+    if (!std::isfinite(t.value)) return where + ".value = " + shortest(t.value) + " must be finite";
+    keys.emplace_back(t.matrix, t.block, t.row, t.col);
+  }
+  std::sort(keys.begin(), keys.end());
+  auto dup = std::adjacent_find(keys.begin(), keys.end());
+  if (dup != keys.end()) {
+    auto [m, k, r, cc] = *dup;
+    return "entry (matrix " + std::to_string(m) + ", block " + std::to_string(k) + ", row " +
+           std::to_string(r) + ", col " + std::to_string(cc) + ") is given twice";
+  }
+  return {};
+}
+
+// ------------------------------------------------------------------------------- SDPA reader
+
+namespace {
+
+struct Token {
+  std::string_view text;
+  long line;
+};
+
+// Splits `text` into lines; the header may use { } ( ) , as separators.
+class SdpaLexer {
+ public:
+  SdpaLexer(std::string_view text, std::string source) : text_(text), source_(std::move(source)) {}
+
+  // The next non-empty, non-comment line; false at the end.
+  bool next_line(std::vector<Token>& tokens, bool punctuation_is_space) {
+    while (pos_ < text_.size()) {
+      std::size_t end = text_.find('\n', pos_);
+      if (end == std::string_view::npos) end = text_.size();
+      std::string_view line = text_.substr(pos_, end - pos_);
+      pos_ = end + 1;
+      ++line_;
+      if (!seen_content_ && !line.empty() && (line[0] == '"' || line[0] == '*')) continue;
+      tokens.clear();
+      split(line, tokens, punctuation_is_space);
+      if (tokens.empty()) continue;
+      seen_content_ = true;
+      return true;
+    }
+    return false;
+  }
+  long line() const { return line_; }
+  const std::string& source() const { return source_; }
+  [[noreturn]] void fail(long line, const std::string& reason) const { throw FormatError(source_, line, reason); }
+
+ private:
+  void split(std::string_view line, std::vector<Token>& out, bool punct) const {
+    std::size_t i = 0;
+    auto is_sep = [&](char ch) {
+      return ch == ' ' || ch == '\t' || ch == '\r' || ch == '\f' || ch == '\v' ||
+             (punct && (ch == ',' || ch == '{' || ch == '}' || ch == '(' || ch == ')'));
+    };
+    while (i < line.size()) {
+      while (i < line.size() && is_sep(line[i])) ++i;
+      std::size_t j = i;
+      while (j < line.size() && !is_sep(line[j])) ++j;
+      if (j > i) out.push_back({line.substr(i, j - i), line_});
+      i = j;
+    }
+  }
+
+  std::string_view text_;
+  std::string source_;
+  std::size_t pos_ = 0;
+  long line_ = 0;
+  bool seen_content_ = false;
+};
+
+long parse_integer(const SdpaLexer& lex, const Token& t, const char* what) {
+  long v = 0;
+  auto [p, ec] = std::from_chars(t.text.data(), t.text.data() + t.text.size(), v);
+  if (ec != std::errc() || p != t.text.data() + t.text.size()) {
+    // SDPA writers sometimes print integers as "3.0": accept an integral real.
+    double d = 0;
+    auto [q, ec2] = std::from_chars(t.text.data(), t.text.data() + t.text.size(), d);
+    if (ec2 != std::errc() || q != t.text.data() + t.text.size() || d != std::floor(d) || std::fabs(d) > 1e9)
+      lex.fail(t.line, std::string(what) + " '" + std::string(t.text) + "' is not an integer");
+    v = static_cast<long>(d);
+  }
+  return v;
+}
+
+double parse_real(const SdpaLexer& lex, const Token& t, const char* what) {
+  std::string s(t.text);
+  for (char& ch : s)
+    if (ch == 'D' || ch == 'd') ch = 'e';  // Fortran exponents
+  const char* b = s.data();
+  if (!s.empty() && s[0] == '+') ++b;
+  double v = 0;
+  auto [p, ec] = std::from_chars(b, s.data() + s.size(), v);
+  if (ec == std::errc::result_out_of_range || (ec == std::errc() && !std::isfinite(v)))
+    lex.fail(t.line, std::string(what) + " '" + s + "' is not a finite double");
+  if (ec != std::errc() || p != s.data() + s.size())
+    lex.fail(t.line, std::string(what) + " '" + s + "' is not a number");
+  if (!std::isfinite(v)) lex.fail(t.line, std::string(what) + " '" + s + "' is not finite");
+  return v;
+}
+
+}  // namespace
+
+Problem parse_sdpa(const std::string& text, const std::string& source_name) {
+  SdpaLexer lex(text, source_name);
+  std::vector<Token> line;
+  Problem problem;
+
+  // m and the number of blocks: the first number on each of their lines (SDPA allows a
+  // trailing comment such as "= mDIM").
+  if (!lex.next_line(line, true)) lex.fail(lex.line(), "truncated: the number of variables m is missing");
+  const long m = parse_integer(lex, line[0], "the number of variables m");
+  if (m < 0 || m > 100000000) lex.fail(line[0].line, "m = " + std::to_string(m) + " must be in [0, 1e8]");
+  if (!lex.next_line(line, true)) lex.fail(lex.line(), "truncated: the number of blocks is missing");
+  const long nblocks = parse_integer(lex, line[0], "the number of blocks");
+  if (nblocks < 1 || nblocks > 100000000)
+    lex.fail(line[0].line, "the number of blocks " + std::to_string(nblocks) + " must be in [1, 1e8]");
+
+  // Block sizes, then c: a stream of numbers that may span lines.
+  std::vector<Token> pending;
+  std::size_t pending_pos = 0;
+  auto next_number_token = [&](const char* missing) -> Token {
+    while (pending_pos >= pending.size()) {
+      pending_pos = 0;
+      if (!lex.next_line(pending, true)) lex.fail(lex.line(), std::string("truncated: ") + missing);
+    }
+    return pending[pending_pos++];
+  };
+  problem.num_variables = static_cast<int>(m);
+  for (long k = 0; k < nblocks; ++k) {
+    Token t = next_number_token("the block sizes end early");
+    long size = parse_integer(lex, t, "the block size");
+    if (size == 0 || std::labs(size) > 1000000)
+      lex.fail(t.line, "block " + std::to_string(k + 1) + " has size " + std::to_string(size) +
+                           "; it must be nonzero (negative: an LP block) with |size| <= 1e6");
+    problem.blocks.push_back({size > 0 ? BlockKind::psd : BlockKind::lp, static_cast<int>(std::labs(size))});
+  }
+  if (pending_pos < pending.size())
+    lex.fail(pending[pending_pos].line, "more block sizes than the " + std::to_string(nblocks) + " declared");
+  problem.c.resize(m);
+  for (long i = 0; i < m; ++i) problem.c[i] = parse_real(lex, next_number_token("the objective vector c ends early"), "c entry");
+  if (pending_pos < pending.size())
+    lex.fail(pending[pending_pos].line, "the objective vector c has more than m = " + std::to_string(m) + " entries");
+
+  // Entries: "matrix block row col value", one per line.
+  std::map<std::tuple<int, int, int, int>, long> seen;
+  while (lex.next_line(line, false)) {
+    const long ln = line[0].line;
+    if (line.size() != 5)
+      lex.fail(ln, "an entry needs 5 fields (matrix block row col value), this line has " + std::to_string(line.size()));
+    const long mat = parse_integer(lex, line[0], "the matrix number");
+    const long blk = parse_integer(lex, line[1], "the block number");
+    long row = parse_integer(lex, line[2], "the row index");
+    long col = parse_integer(lex, line[3], "the column index");
+    const double value = parse_real(lex, line[4], "the value");
+    if (mat < 0 || mat > m)
+      lex.fail(ln, "matrix number " + std::to_string(mat) + " is out of range [0, " + std::to_string(m) + "]");
+    if (blk < 1 || blk > nblocks)
+      lex.fail(ln, "block number " + std::to_string(blk) + " is out of range [1, " + std::to_string(nblocks) + "]");
+    const Block& b = problem.blocks[static_cast<std::size_t>(blk - 1)];
+    if (row < 1 || row > b.dim || col < 1 || col > b.dim)
+      lex.fail(ln, "index (" + std::to_string(row) + ", " + std::to_string(col) + ") is out of range for block " +
+                       std::to_string(blk) + " of size " + std::to_string(b.dim));
+    if (b.kind == BlockKind::lp && row != col)
+      lex.fail(ln, "index (" + std::to_string(row) + ", " + std::to_string(col) + ") is off the diagonal of LP block " +
+                       std::to_string(blk));
+    if (row > col) std::swap(row, col);
+    auto key = std::make_tuple(int(mat), int(blk - 1), int(row - 1), int(col - 1));
+    auto [it, inserted] = seen.emplace(key, ln);
+    if (!inserted)
+      lex.fail(ln, "entry (matrix " + std::to_string(mat) + ", block " + std::to_string(blk) + ", " +
+                       std::to_string(row) + ", " + std::to_string(col) + ") was already given on line " +
+                       std::to_string(it->second) + " (possibly as its mirror)");
+    problem.entries.push_back({int(mat), int(blk - 1), int(row - 1), int(col - 1), value});
+  }
+  return problem;
+}
+
+Problem read_sdpa(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw FormatError(path, 0, "cannot open the file");
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) throw FormatError(path, 0, "cannot read the file");
+  return parse_sdpa(buffer.str(), path);
+}
+
+std::string format_sdpa(const Problem& problem) {
+  if (std::string why = problem.validate(); !why.empty()) throw std::invalid_argument("format_sdpa: " + why);
+  std::string out;
+  out += "\"written by trailercert\"\n";
+  out += std::to_string(problem.num_variables) + "\n" + std::to_string(problem.blocks.size()) + "\n";
+  for (std::size_t k = 0; k < problem.blocks.size(); ++k) {
+    const Block& b = problem.blocks[k];
+    out += (k ? " " : "") + std::to_string(b.kind == BlockKind::lp ? -b.dim : b.dim);
+  }
+  out += "\n";
+  for (int i = 0; i < problem.num_variables; ++i) out += (i ? " " : "") + shortest(problem.c[i]);
+  out += "\n";
+  std::vector<Entry> sorted = problem.entries;
+  std::sort(sorted.begin(), sorted.end(), [](const Entry& a, const Entry& b) {
+    return std::tie(a.matrix, a.block, a.row, a.col) < std::tie(b.matrix, b.block, b.row, b.col);
+  });
+  for (const Entry& e : sorted)
+    out += std::to_string(e.matrix) + " " + std::to_string(e.block + 1) + " " + std::to_string(e.row + 1) + " " +
+           std::to_string(e.col + 1) + " " + shortest(e.value) + "\n";
+  return out;
+}
+
+void write_sdpa(const Problem& problem, const std::string& path) {
+  const std::string text = format_sdpa(problem);
+  const std::filesystem::path target(path);
+  std::filesystem::path temp = target;
+  temp += ".tmp";
+  {
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write " + temp.string());
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error("cannot write " + temp.string());
+  }
+  std::filesystem::rename(temp, target);
+}
+
+}  // namespace trailercert::sdp

@@ -1,0 +1,165 @@
+#include "schur.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+
+#include <cholmod.h>
+
+namespace trailercert::sdp::detail {
+
+struct SchurSystem::Cholmod {
+  cholmod_common common{};
+  cholmod_sparse* matrix = nullptr;
+  cholmod_factor* factor = nullptr;
+  Cholmod() {
+    cholmod_start(&common);
+    common.print = 0;
+    common.error_handler = nullptr;
+    common.quick_return_if_not_posdef = 1;
+  }
+  ~Cholmod() {
+    if (factor) cholmod_free_factor(&factor, &common);
+    if (matrix) cholmod_free_sparse(&matrix, &common);
+    cholmod_finish(&common);
+  }
+};
+
+SchurSystem::SchurSystem(int m, bool sparse, const std::vector<std::pair<int, int>>& pattern)
+    : m_(m), sparse_(sparse && m > 0) {
+  if (!sparse_) {
+    dense_ = Eigen::MatrixXd::Zero(m, m);
+    return;
+  }
+  // Column-major upper triangle with every diagonal entry present (for regularization).
+  std::vector<std::pair<int, int>> cols;  // (col, row)
+  cols.reserve(pattern.size() + static_cast<std::size_t>(m));
+  for (auto [i, j] : pattern) cols.emplace_back(std::max(i, j), std::min(i, j));
+  for (int i = 0; i < m; ++i) cols.emplace_back(i, i);
+  std::sort(cols.begin(), cols.end());
+  cols.erase(std::unique(cols.begin(), cols.end()), cols.end());
+  colptr_.assign(static_cast<std::size_t>(m) + 1, 0);
+  rowind_.reserve(cols.size());
+  for (auto [j, i] : cols) {
+    ++colptr_[static_cast<std::size_t>(j) + 1];
+    rowind_.push_back(i);
+  }
+  for (int j = 0; j < m; ++j) colptr_[j + 1] += colptr_[j];
+  values_.assign(rowind_.size(), 0.0);
+
+  cholmod_ = std::make_unique<Cholmod>();
+  auto& c = cholmod_->common;
+  cholmod_->matrix = cholmod_allocate_sparse(m, m, rowind_.size(), 1, 1, 1, CHOLMOD_REAL, &c);
+  if (!cholmod_->matrix) throw std::bad_alloc();
+  std::memcpy(cholmod_->matrix->p, colptr_.data(), colptr_.size() * sizeof(int));
+  std::memcpy(cholmod_->matrix->i, rowind_.data(), rowind_.size() * sizeof(int));
+  cholmod_->factor = cholmod_analyze(cholmod_->matrix, &c);
+  if (!cholmod_->factor) throw std::runtime_error("CHOLMOD could not analyze the Schur complement pattern");
+}
+
+SchurSystem::~SchurSystem() = default;
+
+void SchurSystem::clear() {
+  if (sparse_)
+    std::fill(values_.begin(), values_.end(), 0.0);
+  else
+    dense_.setZero();
+}
+
+int SchurSystem::position(int i, int j) const {
+  if (i > j) std::swap(i, j);
+  auto begin = rowind_.begin() + colptr_[static_cast<std::size_t>(j)];
+  auto end = rowind_.begin() + colptr_[static_cast<std::size_t>(j) + 1];
+  auto it = std::lower_bound(begin, end, i);
+  return (it != end && *it == i) ? static_cast<int>(it - rowind_.begin()) : -1;
+}
+
+bool SchurSystem::factor() {
+  regularization_ = 0.0;
+  if (m_ == 0) return true;
+  double max_diag = 0.0;
+  if (!sparse_) {
+    dense_.triangularView<Eigen::StrictlyLower>() = dense_.transpose().triangularView<Eigen::StrictlyLower>();
+    max_diag = dense_.diagonal().cwiseAbs().maxCoeff();
+  } else {
+    for (int j = 0; j < m_; ++j) max_diag = std::max(max_diag, std::fabs(values_[static_cast<std::size_t>(colptr_[j + 1] - 1)]));
+  }
+  if (!(std::isfinite(max_diag))) return false;
+  const double scale = max_diag > 0 ? max_diag : 1.0;
+  // Try unregularized first, then δ = 1e-14, 1e-12, ... × the largest diagonal entry.
+  for (double delta = 0.0; delta <= 1e-4 * scale; delta = (delta == 0.0 ? 1e-14 * scale : delta * 100.0)) {
+    regularization_ = delta;
+    if (!sparse_) {
+      Eigen::MatrixXd shifted = dense_;
+      shifted.diagonal().array() += delta;
+      llt_.compute(shifted);
+      if (llt_.info() == Eigen::Success) return true;
+    } else {
+      auto* x = static_cast<double*>(cholmod_->matrix->x);
+      std::copy(values_.begin(), values_.end(), x);
+      for (int j = 0; j < m_; ++j) x[colptr_[j + 1] - 1] += delta;
+      cholmod_factorize(cholmod_->matrix, cholmod_->factor, &cholmod_->common);
+      if (cholmod_->common.status == CHOLMOD_OK && cholmod_->factor->minor == static_cast<std::size_t>(m_)) return true;
+    }
+  }
+  return false;
+}
+
+void SchurSystem::multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
+  if (!sparse_) {
+    y.noalias() = dense_.selfadjointView<Eigen::Upper>() * x;
+    return;
+  }
+  y.setZero(m_);
+  for (int j = 0; j < m_; ++j)
+    for (int k = colptr_[j]; k < colptr_[j + 1]; ++k) {
+      const int i = rowind_[static_cast<std::size_t>(k)];
+      const double v = values_[static_cast<std::size_t>(k)];
+      y[j] += v * x[i];
+      if (i != j) y[i] += v * x[j];
+    }
+}
+
+void SchurSystem::solve_once(Eigen::VectorXd& b) const {
+  if (!sparse_) {
+    llt_.solveInPlace(b);
+    return;
+  }
+  auto& c = cholmod_->common;
+  cholmod_dense* rhs = cholmod_allocate_dense(m_, 1, m_, CHOLMOD_REAL, &c);
+  std::copy(b.data(), b.data() + m_, static_cast<double*>(rhs->x));
+  cholmod_dense* sol = cholmod_solve(CHOLMOD_A, cholmod_->factor, rhs, &c);
+  if (sol) std::copy(static_cast<double*>(sol->x), static_cast<double*>(sol->x) + m_, b.data());
+  else b.setConstant(std::numeric_limits<double>::quiet_NaN());
+  cholmod_free_dense(&rhs, &c);
+  if (sol) cholmod_free_dense(&sol, &c);
+}
+
+void SchurSystem::solve(Eigen::VectorXd& b) const {
+  if (m_ == 0) return;
+  const Eigen::VectorXd rhs = b;
+  solve_once(b);
+  // Iterative refinement against the unregularized matrix; a correction is kept only when it
+  // reduces the residual.
+  Eigen::VectorXd product(m_), candidate(m_);
+  multiply(b, product);
+  Eigen::VectorXd residual = rhs - product;
+  double norm = residual.lpNorm<Eigen::Infinity>();
+  const double floor = 1e-16 * rhs.lpNorm<Eigen::Infinity>();
+  for (int k = 0; k < 4 && norm > floor; ++k) {
+    solve_once(residual);
+    if (!residual.allFinite()) break;
+    candidate = b + residual;
+    multiply(candidate, product);
+    Eigen::VectorXd next = rhs - product;
+    const double next_norm = next.lpNorm<Eigen::Infinity>();
+    if (!(next_norm < norm)) break;
+    b = candidate;
+    residual = std::move(next);
+    norm = next_norm;
+  }
+}
+
+}  // namespace trailercert::sdp::detail

@@ -1,0 +1,54 @@
+// Internal: the Schur complement system M dx = r of the interior-point method, factored densely
+// (Eigen LLT) or sparsely (CHOLMOD), with diagonal regularization when it is not numerically
+// positive definite and iterative refinement against the unregularized matrix.
+#pragma once
+
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Dense>
+
+namespace trailercert::sdp::detail {
+
+class SchurSystem {
+ public:
+  // `pattern`: the (i ≤ j) pairs that may be nonzero, used by the sparse path only.
+  SchurSystem(int m, bool sparse, const std::vector<std::pair<int, int>>& pattern);
+  ~SchurSystem();
+  SchurSystem(const SchurSystem&) = delete;
+  SchurSystem& operator=(const SchurSystem&) = delete;
+
+  bool sparse() const { return sparse_; }
+  int size() const { return m_; }
+
+  // Entry storage: dense() for the dense path (upper triangle used); for the sparse path the
+  // position of (i ≤ j) in values().
+  void clear();
+  Eigen::MatrixXd& dense() { return dense_; }
+  double* values() { return values_.data(); }
+  int position(int i, int j) const;  // -1 when (i, j) is outside the pattern
+
+  // Factors M; false when even the regularized matrix cannot be factored.
+  bool factor();
+  double regularization() const { return regularization_; }
+  // Solves M x = b with iterative refinement (in place).
+  void solve(Eigen::VectorXd& b) const;
+
+ private:
+  void multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const;  // y = M x (unregularized)
+  void solve_once(Eigen::VectorXd& b) const;
+
+  int m_;
+  bool sparse_;
+  double regularization_ = 0.0;
+  Eigen::MatrixXd dense_;
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+  // sparse: upper-triangular CSC
+  std::vector<int> colptr_, rowind_;
+  std::vector<double> values_;
+  struct Cholmod;
+  std::unique_ptr<Cholmod> cholmod_;
+};
+
+}  // namespace trailercert::sdp::detail

@@ -1,0 +1,915 @@
+// The interior-point method: homogeneous self-dual embedding, Nesterov–Todd scaling, Mehrotra
+// predictor–corrector.  docs/sdp.md derives every formula used here; the notation follows it:
+//   primal slack Z = A*(x) − F₀τ,  dual Y,  A(Y)ᵢ = ⟨Fᵢ, Y⟩,  A*(x) = Σ xᵢFᵢ,
+//   residuals rp = A(Y) − cτ,  rd = A*(x) − F₀τ − Z,  rg = ⟨F₀,Y⟩ − cᵀx − κ.
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <ostream>
+#include <sstream>
+
+#include "schur.hpp"
+#include "trailercert/sdp.hpp"
+
+namespace trailercert::sdp {
+
+using Mat = Eigen::MatrixXd;
+using Vec = Eigen::VectorXd;
+
+std::string to_string(Status status) {
+  switch (status) {
+    case Status::solved: return "solved";
+    case Status::solved_inaccurate: return "solved-inaccurate";
+    case Status::primal_infeasible: return "primal-infeasible";
+    case Status::dual_infeasible: return "dual-infeasible";
+    case Status::max_iterations: return "max-iterations";
+    case Status::time_limit: return "time-limit";
+    case Status::numerical_error: return "numerical-error";
+  }
+  return "unknown";
+}
+
+bool Settings::IsValid(std::string* reason) const {
+  auto fail = [&](const std::string& why) {
+    if (reason) *reason = why;
+    return false;
+  };
+  auto num = [](double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+  };
+  if (!(tolerance > 0 && tolerance < 1)) return fail("tolerance = " + num(tolerance) + " must be in (0, 1)");
+  if (!(inaccurate_tolerance >= tolerance && inaccurate_tolerance < 1))
+    return fail("inaccurate_tolerance = " + num(inaccurate_tolerance) + " must be in [tolerance, 1)");
+  if (!(infeasibility_tolerance > 0 && infeasibility_tolerance < 1))
+    return fail("infeasibility_tolerance = " + num(infeasibility_tolerance) + " must be in (0, 1)");
+  if (max_iterations < 1) return fail("max_iterations = " + std::to_string(max_iterations) + " must be >= 1");
+  if (!(time_limit_seconds >= 0) || !std::isfinite(time_limit_seconds))
+    return fail("time_limit_seconds = " + num(time_limit_seconds) + " must be finite and >= 0 (0: none)");
+  if (!(step_fraction > 0.5 && step_fraction < 1))
+    return fail("step_fraction = " + num(step_fraction) + " must be in (0.5, 1)");
+  if (!(sparse_density_threshold >= 0 && sparse_density_threshold <= 1))
+    return fail("sparse_density_threshold = " + num(sparse_density_threshold) + " must be in [0, 1]");
+  if (verbosity < 0) return fail("verbosity = " + std::to_string(verbosity) + " must be >= 0");
+  return true;
+}
+
+std::string Info::FullReport() const {
+  std::ostringstream s;
+  s << std::setprecision(10);
+  s << "trailercert sdp: " << to_string(status) << " (" << message << ")\n"
+    << "  primal objective  " << primal_objective << "\n"
+    << "  dual objective    " << dual_objective << "\n"
+    << std::setprecision(3) << std::scientific << "  DIMACS errors     ";
+  for (double e : dimacs) s << ' ' << e;
+  s << std::defaultfloat << std::setprecision(4) << "\n  iterations        " << iterations << "\n"
+    << "  seconds           " << seconds << " (Schur " << schur_seconds << ", factor " << factor_seconds
+    << ", steps " << step_seconds << ")\n"
+    << "  Schur complement  " << (sparse_schur ? "sparse (CHOLMOD)" : "dense (Eigen LLT)") << "\n";
+  return s.str();
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// One Fᵢ restricted to one PSD block, both triangles listed.
+struct Term {
+  int var = 0;  // 0..m-1, or m for F₀
+  std::vector<int> row, col;
+  std::vector<double> value;
+  enum class Route { full, rows, pairs } route = Route::pairs;  // how its Schur row is formed
+  std::vector<int> positions;  // sparse Schur: position of (var, other.var) for later terms
+};
+
+struct PsdBlock {
+  int n = 0;
+  std::vector<Term> terms;  // ascending var; F₀ (var m) last when present
+  Mat Y, Z, Ly, Lz, R, Rt, W, rd, dYt, dZt, dY, dZ, G, Yp, Zp, work;
+  Vec lambda;
+};
+
+// The LP block: row l of every Fᵢ that touches it.
+struct LpBlock {
+  int n = 0;
+  std::vector<std::vector<std::pair<int, double>>> rows;  // per index: (var ascending, value)
+  std::vector<std::vector<int>> positions;
+  Vec y, z, rd, dyt, dzt, dy, dz, g, r, lambda, yp, zp;
+};
+
+double dot_term(const Term& t, const Mat& M) {
+  double s = 0;
+  for (std::size_t e = 0; e < t.value.size(); ++e) s += t.value[e] * M(t.row[e], t.col[e]);
+  return s;
+}
+
+void add_term(const Term& t, double scale, Mat& M) {
+  for (std::size_t e = 0; e < t.value.size(); ++e) M(t.row[e], t.col[e]) += scale * t.value[e];
+}
+
+// Largest α with L Lᵀ + α Δ ⪰ 0, from the eigenvalues of L⁻¹ Δ L⁻ᵀ (∞ when Δ ⪰ 0).  The
+// Cholesky factor of the iterate itself is used, not the scaled point, so that the step is exact
+// even when the scaling matrix is ill-conditioned.
+double max_step_psd(const Mat& L, const Mat& delta, Mat& work) {
+  const Eigen::Index n = L.rows();
+  Mat half = L.triangularView<Eigen::Lower>().solve(delta);
+  work = L.triangularView<Eigen::Lower>().solve(half.transpose());
+  double lmin;
+  if (n == 1)
+    lmin = work(0, 0);
+  else if (n == 2) {
+    const double a = work(0, 0), b = 0.5 * (work(1, 0) + work(0, 1)), d = work(1, 1);
+    lmin = 0.5 * (a + d) - std::sqrt(0.25 * (a - d) * (a - d) + b * b);
+  } else {
+    Eigen::SelfAdjointEigenSolver<Mat> es(work, Eigen::EigenvaluesOnly);
+    lmin = es.eigenvalues()[0];
+  }
+  return lmin < 0 ? -1.0 / lmin : std::numeric_limits<double>::infinity();
+}
+
+double max_step_lp(const Vec& v, const Vec& dv) {
+  double a = std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    if (dv[i] < 0) a = std::min(a, -v[i] / dv[i]);
+  return a;
+}
+
+class Solver {
+ public:
+  Solver(const Problem& p, const Settings& s, std::ostream* log) : problem_(p), settings_(s), log_(log) {}
+  Result run();
+
+ private:
+  void setup();
+  void initial_point();
+  void residuals();
+  void scaling();
+  void assemble_schur();
+  void direction(double eta, double rtau);
+  void solve_reduced(const Vec& r1, double r3);
+  void prepare_tau_elimination();
+  void reduced_residual(const Vec& r1, double r3, Vec& e1, double& e3);
+  double max_step() const;
+  bool take_step(double alpha);
+  void save_best(double err);
+  void fill_result(Result& r, Status status, const std::string& message);
+
+  template <class Sink>
+  void assemble_psd(PsdBlock& b, Sink&& sink);
+
+  const Problem& problem_;
+  const Settings& settings_;
+  std::ostream* log_;
+  int m_ = 0;
+  double nu_ = 0;  // barrier parameter: total order of the cones
+  std::vector<PsdBlock> psd_;
+  std::vector<int> block_index_;  // problem block k -> index in psd_ (or -1 for the LP block)
+  LpBlock lp_;
+  std::unique_ptr<detail::SchurSystem> schur_;
+
+  Vec x_, dx_, rp_, u_, q_, p_, rhs_;
+  double den_ = 0, tau_ = 1, kappa_ = 1, dtau_ = 0, dkappa_ = 0, rg_ = 0, mu_ = 1, g0_ = 0;
+  double c_norm_ = 0, f0_norm_ = 0;
+  // Current objectives and errors (normalized by τ).
+  double pobj_ = 0, dobj_ = 0, err1_ = 0, err3_ = 0, err5_ = 0, err6_ = 0, yz_ = 0, f0y_ = 0;
+  double cert_primal_ = std::numeric_limits<double>::infinity(), cert_dual_ = std::numeric_limits<double>::infinity();
+  // Best iterate seen, by its largest error.
+  double best_err_ = std::numeric_limits<double>::infinity();
+  Vec best_x_;
+  std::vector<Mat> best_Y_, best_Z_;
+  Vec best_lpy_, best_lpz_;
+  double best_tau_ = 1;
+  double t_schur_ = 0, t_factor_ = 0, t_step_ = 0;
+};
+
+void Solver::setup() {
+  m_ = problem_.num_variables;
+  const int nb = static_cast<int>(problem_.blocks.size());
+  block_index_.assign(static_cast<std::size_t>(nb), -1);
+  int lp_total = 0;
+  std::vector<int> lp_offset(static_cast<std::size_t>(nb), 0);
+  for (int k = 0; k < nb; ++k) {
+    const Block& b = problem_.blocks[static_cast<std::size_t>(k)];
+    if (b.kind == BlockKind::psd) {
+      block_index_[static_cast<std::size_t>(k)] = static_cast<int>(psd_.size());
+      PsdBlock pb;
+      pb.n = b.dim;
+      psd_.push_back(std::move(pb));
+    } else {
+      lp_offset[static_cast<std::size_t>(k)] = lp_total;  // all LP blocks are merged into one
+      lp_total += b.dim;
+    }
+    nu_ += b.dim;
+  }
+  lp_.n = lp_total;
+  lp_.rows.assign(static_cast<std::size_t>(lp_total), {});
+
+  // Terms per PSD block; the SDPA matrix number i ≥ 1 is variable i−1, and F₀ is variable m.
+  std::vector<std::vector<Term>> by_var(psd_.size());
+  std::vector<std::vector<int>> slot(psd_.size());  // var -> index in by_var, or -1
+  for (std::size_t k = 0; k < psd_.size(); ++k) slot[k].assign(static_cast<std::size_t>(m_) + 1, -1);
+  for (const Entry& e : problem_.entries) {
+    const int var = e.matrix == 0 ? m_ : e.matrix - 1;
+    const int bi = block_index_[static_cast<std::size_t>(e.block)];
+    if (e.value == 0.0) continue;
+    if (bi < 0) {
+      lp_.rows[static_cast<std::size_t>(lp_offset[static_cast<std::size_t>(e.block)] + e.row)].emplace_back(var, e.value);
+      continue;
+    }
+    auto& sl = slot[static_cast<std::size_t>(bi)][static_cast<std::size_t>(var)];
+    if (sl < 0) {
+      sl = static_cast<int>(by_var[static_cast<std::size_t>(bi)].size());
+      by_var[static_cast<std::size_t>(bi)].push_back(Term{});
+      by_var[static_cast<std::size_t>(bi)].back().var = var;
+    }
+    Term& t = by_var[static_cast<std::size_t>(bi)][static_cast<std::size_t>(sl)];
+    t.row.push_back(e.row), t.col.push_back(e.col), t.value.push_back(e.value);
+    if (e.row != e.col) t.row.push_back(e.col), t.col.push_back(e.row), t.value.push_back(e.value);
+  }
+  for (auto& row : lp_.rows) std::sort(row.begin(), row.end());
+
+  // Route per term: SDPA's three ways of forming ⟨Fⱼ, W Fᵢ W⟩ (Fujisawa–Kojima–Nakata), by cost.
+  std::vector<std::pair<int, int>> pattern;
+  for (std::size_t k = 0; k < psd_.size(); ++k) {
+    PsdBlock& b = psd_[k];
+    b.terms = std::move(by_var[k]);
+    std::sort(b.terms.begin(), b.terms.end(), [](const Term& a, const Term& c) { return a.var < c.var; });
+    const double n = b.n;
+    double later = 0;
+    for (auto it = b.terms.rbegin(); it != b.terms.rend(); ++it) {
+      const double nnz = static_cast<double>(it->value.size());
+      later += nnz;
+      const double full = nnz * n + n * n * n + later;
+      const double rows = nnz * n + n * later;
+      const double pairs = nnz * later;
+      it->route = (pairs <= rows && pairs <= full) ? Term::Route::pairs
+                  : (rows <= full)                  ? Term::Route::rows
+                                                    : Term::Route::full;
+    }
+    for (std::size_t a = 0; a < b.terms.size(); ++a)
+      for (std::size_t c = a; c < b.terms.size(); ++c)
+        if (b.terms[c].var < m_) pattern.emplace_back(b.terms[a].var, b.terms[c].var);
+  }
+  for (const auto& row : lp_.rows)
+    for (std::size_t a = 0; a < row.size(); ++a)
+      for (std::size_t c = a; c < row.size(); ++c)
+        if (row[c].first < m_) pattern.emplace_back(row[a].first, row[c].first);
+  std::sort(pattern.begin(), pattern.end());
+  pattern.erase(std::unique(pattern.begin(), pattern.end()), pattern.end());
+
+  // Dense or sparse Schur complement.
+  const double full_pairs = 0.5 * double(m_) * double(m_ + 1);
+  bool sparse = false;
+  if (settings_.linear_solver == LinearSolver::sparse)
+    sparse = true;
+  else if (settings_.linear_solver == LinearSolver::automatic)
+    sparse = m_ >= 200 && double(pattern.size()) < settings_.sparse_density_threshold * full_pairs;
+  schur_ = std::make_unique<detail::SchurSystem>(m_, sparse, pattern);
+  if (schur_->sparse()) {
+    for (auto& b : psd_)
+      for (std::size_t a = 0; a < b.terms.size(); ++a) {
+        Term& t = b.terms[a];
+        t.positions.clear();
+        for (std::size_t c = a; c < b.terms.size(); ++c)
+          t.positions.push_back(b.terms[c].var < m_ && t.var < m_ ? schur_->position(t.var, b.terms[c].var) : -1);
+      }
+    lp_.positions.resize(lp_.rows.size());
+    for (std::size_t l = 0; l < lp_.rows.size(); ++l) {
+      const auto& row = lp_.rows[l];
+      auto& pos = lp_.positions[l];
+      pos.clear();
+      for (std::size_t a = 0; a < row.size(); ++a)
+        for (std::size_t c = a; c < row.size(); ++c)
+          pos.push_back(row[c].first < m_ && row[a].first < m_ ? schur_->position(row[a].first, row[c].first) : -1);
+    }
+  }
+
+  initial_point();
+  x_ = Vec::Zero(m_);
+  c_norm_ = m_ > 0 ? problem_.c.lpNorm<Eigen::Infinity>() : 0.0;
+  for (const Entry& e : problem_.entries)
+    if (e.matrix == 0) f0_norm_ = std::max(f0_norm_, std::fabs(e.value));
+}
+
+// The starting point of SDPT3 (Toh–Todd–Tütüncü), per block: Y = ξI, Z = ηI with
+//   ξ = max(10, √n, n·maxᵢ (1+|cᵢ|)/(1+‖Fᵢ‖)),  η = max(10, √n, maxᵢ₌₀..ₘ ‖Fᵢ‖)  (norms on the block),
+// and τ = 1, κ = the mean of ξη so that the start is well centred.
+void Solver::initial_point() {
+  auto start = [&](double n, const std::vector<double>& norms) {  // norms[var], var = m is F₀
+    double xi = std::max(10.0, std::sqrt(n)), eta = xi;
+    for (int i = 0; i <= m_; ++i) {
+      const double f = norms[static_cast<std::size_t>(i)];
+      if (i < m_) xi = std::max(xi, n * (1 + std::fabs(problem_.c[i])) / (1 + f));
+      eta = std::max(eta, f);
+    }
+    return std::make_pair(xi, eta);
+  };
+  double sum = 0;
+  int count = 0;
+  std::vector<double> norms(static_cast<std::size_t>(m_) + 1);
+  for (auto& b : psd_) {
+    std::fill(norms.begin(), norms.end(), 0.0);
+    for (const Term& t : b.terms) {
+      double s2 = 0;
+      for (double v : t.value) s2 += v * v;
+      norms[static_cast<std::size_t>(t.var)] = std::sqrt(s2);
+    }
+    auto [xi, eta] = start(b.n, norms);
+    b.Y = xi * Mat::Identity(b.n, b.n);
+    b.Z = eta * Mat::Identity(b.n, b.n);
+    b.Ly = std::sqrt(xi) * Mat::Identity(b.n, b.n);
+    b.Lz = std::sqrt(eta) * Mat::Identity(b.n, b.n);
+    sum += xi * eta;
+    ++count;
+  }
+  if (lp_.n > 0) {
+    std::fill(norms.begin(), norms.end(), 0.0);
+    for (const auto& row : lp_.rows)
+      for (auto [var, v] : row) norms[static_cast<std::size_t>(var)] += v * v;
+    for (double& v : norms) v = std::sqrt(v);
+    auto [xi, eta] = start(lp_.n, norms);
+    lp_.y = Vec::Constant(lp_.n, xi);
+    lp_.z = Vec::Constant(lp_.n, eta);
+    sum += xi * eta;
+    ++count;
+  }
+  tau_ = 1.0;
+  kappa_ = count > 0 ? sum / count : 1.0;
+}
+
+// Residuals, objectives and the normalized DIMACS-style errors of the current iterate.
+void Solver::residuals() {
+  rp_ = -problem_.c * tau_;
+  f0y_ = 0;
+  yz_ = 0;
+  double rd_norm2 = 0;
+  for (auto& b : psd_) {
+    b.rd = -b.Z;
+    for (const Term& t : b.terms) {
+      const double s = dot_term(t, b.Y);
+      if (t.var < m_) {
+        rp_[t.var] += s;
+        add_term(t, x_[t.var], b.rd);
+      } else {
+        f0y_ += s;
+        add_term(t, -tau_, b.rd);
+      }
+    }
+    rd_norm2 += b.rd.squaredNorm();
+    yz_ += (b.Y.array() * b.Z.array()).sum();
+  }
+  lp_.rd = -lp_.z;
+  for (int l = 0; l < lp_.n; ++l)
+    for (auto [var, v] : lp_.rows[static_cast<std::size_t>(l)]) {
+      if (var < m_) {
+        rp_[var] += v * lp_.y[l];
+        lp_.rd[l] += v * x_[var];
+      } else {
+        f0y_ += v * lp_.y[l];
+        lp_.rd[l] -= v * tau_;
+      }
+    }
+  rd_norm2 += lp_.rd.squaredNorm();
+  yz_ += lp_.y.dot(lp_.z);
+  const double cx = m_ > 0 ? problem_.c.dot(x_) : 0.0;
+  rg_ = f0y_ - cx - kappa_;
+  mu_ = (yz_ + tau_ * kappa_) / (nu_ + 1);
+
+  pobj_ = cx / tau_;
+  dobj_ = f0y_ / tau_;
+  const double denom = 1 + std::fabs(pobj_) + std::fabs(dobj_);
+  err1_ = rp_.norm() / tau_ / (1 + c_norm_);
+  err3_ = std::sqrt(rd_norm2) / tau_ / (1 + f0_norm_);
+  err5_ = (pobj_ - dobj_) / denom;
+  err6_ = yz_ / (tau_ * tau_) / denom;
+
+  // Infeasibility certificates (unnormalized by τ): Y/⟨F₀,Y⟩ and x/(−cᵀx).
+  cert_primal_ = std::numeric_limits<double>::infinity();
+  if (f0y_ > 0) cert_primal_ = (rp_ + problem_.c * tau_).norm() / f0y_;
+  cert_dual_ = std::numeric_limits<double>::infinity();
+  if (cx < 0) {
+    // Σ xᵢFᵢ = rd + F₀τ + Z with Z ⪰ 0: the certificate's violation is at most ‖rd + F₀τ‖.
+    double v2 = 0;
+    for (auto& b : psd_) {
+      b.work = b.rd;
+      for (const Term& t : b.terms)
+        if (t.var == m_) add_term(t, tau_, b.work);
+      v2 += b.work.squaredNorm();
+    }
+    Vec w = lp_.rd;
+    for (int l = 0; l < lp_.n; ++l)
+      for (auto [var, v] : lp_.rows[static_cast<std::size_t>(l)])
+        if (var == m_) w[l] += v * tau_;
+    v2 += w.squaredNorm();
+    cert_dual_ = std::sqrt(v2) / (-cx);
+  }
+}
+
+// Nesterov–Todd scaling: R with R⁻¹ Y R⁻ᵀ = Rᵀ Z R = Λ, W = R Rᵀ so that W Z W = Y.
+void Solver::scaling() {
+  for (auto& b : psd_) {
+    b.work.noalias() = b.Lz.transpose() * b.Ly;
+    Mat V;
+    if (b.n <= 16) {
+      Eigen::JacobiSVD<Mat> svd(b.work, Eigen::ComputeFullV);
+      b.lambda = svd.singularValues();
+      V = svd.matrixV();
+    } else {
+      Eigen::BDCSVD<Mat> svd(b.work, Eigen::ComputeFullV);
+      b.lambda = svd.singularValues();
+      V = svd.matrixV();
+    }
+    b.R.noalias() = b.Ly * V;
+    b.R = b.R * b.lambda.cwiseSqrt().cwiseInverse().asDiagonal();
+    b.Rt = b.R.transpose();
+    b.W.noalias() = b.R * b.Rt;
+  }
+  lp_.r = (lp_.y.array() / lp_.z.array()).sqrt();
+  lp_.lambda = (lp_.y.array() * lp_.z.array()).sqrt();
+}
+
+// ⟨Fᵢ, W Fⱼ W⟩ for every pair of terms of a block, passed to sink(a, c, value) with a ≤ c.
+template <class Sink>
+void Solver::assemble_psd(PsdBlock& b, Sink&& sink) {
+  const Mat& W = b.W;
+  const std::size_t nt = b.terms.size();
+  for (std::size_t a = 0; a < nt; ++a) {
+    const Term& ta = b.terms[a];
+    if (ta.route == Term::Route::pairs) {
+      for (std::size_t c = a; c < nt; ++c) {
+        const Term& tc = b.terms[c];
+        double s = 0;
+        for (std::size_t e = 0; e < ta.value.size(); ++e) {
+          const int ra = ta.row[e], ca = ta.col[e];
+          double inner = 0;
+          for (std::size_t f = 0; f < tc.value.size(); ++f) inner += tc.value[f] * W(tc.row[f], ra) * W(ca, tc.col[f]);
+          s += ta.value[e] * inner;
+        }
+        sink(a, c, s);
+      }
+      continue;
+    }
+    // work = Fₐ W
+    b.work.setZero(b.n, b.n);
+    for (std::size_t e = 0; e < ta.value.size(); ++e) b.work.row(ta.row[e]) += ta.value[e] * W.row(ta.col[e]);
+    if (ta.route == Term::Route::full) {
+      b.G.noalias() = W * b.work;  // W Fₐ W
+      for (std::size_t c = a; c < nt; ++c) sink(a, c, dot_term(b.terms[c], b.G));
+    } else {
+      for (std::size_t c = a; c < nt; ++c) {
+        const Term& tc = b.terms[c];
+        double s = 0;
+        for (std::size_t f = 0; f < tc.value.size(); ++f) s += tc.value[f] * W.row(tc.row[f]).dot(b.work.col(tc.col[f]));
+        sink(a, c, s);
+      }
+    }
+  }
+}
+
+void Solver::assemble_schur() {
+  const auto t0 = Clock::now();
+  schur_->clear();
+  u_ = Vec::Zero(m_ + 1);  // u = A(W F₀ W), u[m] = g₀ = ⟨F₀, W F₀ W⟩
+  const bool sparse = schur_->sparse();
+  double* values = sparse ? schur_->values() : nullptr;
+  Mat& dense = schur_->dense();
+  for (auto& b : psd_) {
+    assemble_psd(b, [&](std::size_t a, std::size_t c, double v) {
+      const int i = b.terms[a].var, j = b.terms[c].var;
+      if (j == m_) {
+        u_[i] += v;
+      } else if (sparse) {
+        values[b.terms[a].positions[c - a]] += v;
+      } else {
+        dense(i, j) += v;
+      }
+    });
+  }
+  for (std::size_t l = 0; l < lp_.rows.size(); ++l) {
+    const auto& row = lp_.rows[l];
+    const double w = lp_.y[static_cast<Eigen::Index>(l)] / lp_.z[static_cast<Eigen::Index>(l)];
+    std::size_t k = 0;
+    for (std::size_t a = 0; a < row.size(); ++a)
+      for (std::size_t c = a; c < row.size(); ++c, ++k) {
+        const double v = w * row[a].second * row[c].second;
+        const int i = row[a].first, j = row[c].first;
+        if (j == m_)
+          u_[i] += v;
+        else if (sparse)
+          values[lp_.positions[l][k]] += v;
+        else
+          dense(i, j) += v;
+      }
+  }
+  g0_ = u_[m_];
+  t_schur_ += seconds_since(t0);
+}
+
+// q = M⁻¹(u − c) and the τ-equation's pivot  g₀ − (u+c)ᵀq = ‖F₀ − A*(M⁻¹u)‖²_W + cᵀM⁻¹c,
+// formed as a sum of squares: the difference g₀ − uᵀM⁻¹u cancels catastrophically near the end.
+void Solver::prepare_tau_elimination() {
+  Vec v = u_.head(m_), w = problem_.c;
+  schur_->solve(v);
+  schur_->solve(w);
+  q_ = v - w;
+  double norm2 = 0;
+  for (auto& b : psd_) {
+    b.work.setZero(b.n, b.n);
+    for (const Term& t : b.terms) add_term(t, t.var < m_ ? -v[t.var] : 1.0, b.work);
+    norm2 += (b.Rt * b.work * b.R).squaredNorm();
+  }
+  for (int l = 0; l < lp_.n; ++l) {
+    double nl = 0;
+    for (auto [var, val] : lp_.rows[static_cast<std::size_t>(l)]) nl += val * (var < m_ ? -v[var] : 1.0);
+    norm2 += nl * nl * lp_.y[l] / lp_.z[l];
+  }
+  den_ = norm2 + std::max(0.0, m_ > 0 ? problem_.c.dot(w) : 0.0);
+}
+
+// (dx, dτ) for the reduced system with right-hand sides (r1, r3); see docs/sdp.md.
+void Solver::solve_reduced(const Vec& r1, double r3) {
+  const auto ts = Clock::now();
+  p_ = r1;
+  schur_->solve(p_);
+  t_factor_ += seconds_since(ts);
+  const Vec uc = u_.head(m_) + problem_.c;
+  dtau_ = (r3 + uc.dot(p_)) / (den_ + kappa_ / tau_);
+  dx_ = p_ + q_ * dtau_;
+}
+
+// The residual of the current (dx, dτ) in the reduced system, with the exact operator.
+void Solver::reduced_residual(const Vec& r1, double r3, Vec& e1, double& e3) {
+  e1 = r1 - problem_.c * dtau_;
+  e3 = r3 + (m_ > 0 ? problem_.c.dot(dx_) : 0.0) - (kappa_ / tau_) * dtau_;
+  for (auto& b : psd_) {
+    b.work.setZero(b.n, b.n);
+    for (const Term& t : b.terms) add_term(t, t.var < m_ ? dx_[t.var] : -dtau_, b.work);
+    b.work = b.W * b.work * b.W;
+    for (const Term& t : b.terms) {
+      const double s = dot_term(t, b.work);
+      if (t.var < m_) e1[t.var] -= s;
+      else e3 += s;
+    }
+  }
+  for (int l = 0; l < lp_.n; ++l) {
+    const auto& row = lp_.rows[static_cast<std::size_t>(l)];
+    double nl = 0;
+    for (auto [var, v] : row) nl += v * (var < m_ ? dx_[var] : -dtau_);
+    nl *= lp_.y[l] / lp_.z[l];
+    for (auto [var, v] : row) {
+      if (var < m_) e1[var] -= v * nl;
+      else e3 += v * nl;
+    }
+  }
+}
+
+// The Newton direction for the complementarity right-hand side held in b.G (scaled space) and
+// lp_.g, residual weight η and the τκ right-hand side rτ.
+void Solver::direction(double eta, double rtau) {
+  // T = R (G − η Rᵀ rd R) Rᵀ; rhs = A(T) + η rp; t₀ = ⟨F₀, T⟩.
+  rhs_ = eta * rp_;
+  double t0 = 0;
+  for (auto& b : psd_) {
+    b.work.noalias() = b.Rt * b.rd * b.R;
+    b.work = b.G - eta * b.work;
+    b.dY.noalias() = b.R * b.work * b.Rt;  // T, kept in dY for the moment
+    for (const Term& t : b.terms) {
+      const double s = dot_term(t, b.dY);
+      if (t.var < m_) rhs_[t.var] += s;
+      else t0 += s;
+    }
+  }
+  Vec tlp = lp_.r.cwiseProduct(lp_.g) - eta * lp_.r.cwiseProduct(lp_.r).cwiseProduct(lp_.rd);
+  for (int l = 0; l < lp_.n; ++l)
+    for (auto [var, v] : lp_.rows[static_cast<std::size_t>(l)]) {
+      if (var < m_) rhs_[var] += v * tlp[l];
+      else t0 += v * tlp[l];
+    }
+  const double rhs3 = -eta * rg_ - t0 + rtau / tau_;
+  solve_reduced(rhs_, rhs3);
+  // Iterative refinement of the reduced system against the exact operator
+  // (dx, dτ) ↦ (A(W N W) + c dτ, −⟨F₀, W N W⟩ − cᵀdx + (κ/τ) dτ),  N = A*(dx) − F₀dτ,
+  // so that the residuals fall as the step promises even when M carries rounding error.
+  for (int round = 0; round < 2; ++round) {
+    Vec e1;
+    double e3;
+    reduced_residual(rhs_, rhs3, e1, e3);
+    const double scale = 1e-14 * (1 + rhs_.lpNorm<Eigen::Infinity>());
+    if (e1.size() == 0 || e1.lpNorm<Eigen::Infinity>() <= scale) break;
+    const Vec dx0 = dx_;
+    const double dtau0 = dtau_;
+    solve_reduced(e1, e3);
+    dx_ += dx0;
+    dtau_ += dtau0;
+  }
+  dkappa_ = (rtau - kappa_ * dtau_) / tau_;
+
+  // dZ = A*(dx) − F₀ dτ + η rd;  dZ̃ = Rᵀ dZ R;  dỸ = G − dZ̃;  dY = R dỸ Rᵀ.
+  for (auto& b : psd_) {
+    b.dZ = eta * b.rd;
+    for (const Term& t : b.terms) add_term(t, t.var < m_ ? dx_[t.var] : -dtau_, b.dZ);
+    b.dZt.noalias() = b.Rt * b.dZ * b.R;
+    b.dYt = b.G - b.dZt;
+    b.dY.noalias() = b.R * b.dYt * b.Rt;
+  }
+  lp_.dz = eta * lp_.rd;
+  for (int l = 0; l < lp_.n; ++l)
+    for (auto [var, v] : lp_.rows[static_cast<std::size_t>(l)]) lp_.dz[l] += v * (var < m_ ? dx_[var] : -dtau_);
+  lp_.dzt = lp_.r.cwiseProduct(lp_.dz);
+  lp_.dyt = lp_.g - lp_.dzt;
+  lp_.dy = lp_.r.cwiseProduct(lp_.dyt);
+}
+
+// The largest step that keeps Y, Z, τ and κ in their cones (one common step: the embedding
+// couples primal and dual through τ and κ).
+double Solver::max_step() const {
+  double ay = std::numeric_limits<double>::infinity(), az = ay;
+  Mat work;
+  for (const auto& b : psd_) {
+    ay = std::min(ay, max_step_psd(b.Ly, b.dY, work));
+    az = std::min(az, max_step_psd(b.Lz, b.dZ, work));
+  }
+  ay = std::min(ay, max_step_lp(lp_.y, lp_.dy));
+  az = std::min(az, max_step_lp(lp_.z, lp_.dz));
+  double a = std::min(ay, az);
+  if (dtau_ < 0) a = std::min(a, -tau_ / dtau_);
+  if (dkappa_ < 0) a = std::min(a, -kappa_ / dkappa_);
+  return a;
+}
+
+// Moves to the new iterate if every block of Y and Z passes a Cholesky factorization.
+bool Solver::take_step(double alpha) {
+  for (auto& b : psd_) {
+    b.Yp = b.Y + alpha * b.dY;
+    b.Zp = b.Z + alpha * b.dZ;
+    Eigen::LLT<Mat> ly(b.Yp), lz(b.Zp);
+    if (ly.info() != Eigen::Success || lz.info() != Eigen::Success) return false;
+    b.work = ly.matrixL();
+    b.G = lz.matrixL();
+  }
+  lp_.yp = lp_.y + alpha * lp_.dy;
+  lp_.zp = lp_.z + alpha * lp_.dz;
+  if ((lp_.yp.array() <= 0).any() || (lp_.zp.array() <= 0).any()) return false;
+  const double tau = tau_ + alpha * dtau_, kappa = kappa_ + alpha * dkappa_;
+  if (!(tau > 0) || !(kappa > 0)) return false;
+  for (auto& b : psd_) {
+    std::swap(b.Y, b.Yp);
+    std::swap(b.Z, b.Zp);
+    std::swap(b.Ly, b.work);
+    std::swap(b.Lz, b.G);
+  }
+  std::swap(lp_.y, lp_.yp);
+  std::swap(lp_.z, lp_.zp);
+  x_ += alpha * dx_;
+  tau_ = tau;
+  kappa_ = kappa;
+  return true;
+}
+
+void Solver::save_best(double err) {
+  if (!(err < best_err_)) return;
+  best_err_ = err;
+  best_x_ = x_;
+  best_tau_ = tau_;
+  best_Y_.resize(psd_.size());
+  best_Z_.resize(psd_.size());
+  for (std::size_t k = 0; k < psd_.size(); ++k) best_Y_[k] = psd_[k].Y, best_Z_[k] = psd_[k].Z;
+  best_lpy_ = lp_.y;
+  best_lpz_ = lp_.z;
+}
+
+void Solver::fill_result(Result& r, Status status, const std::string& message) {
+  Info& info = r.info;
+  Solution& sol = r.solution;
+  const std::size_t nb = problem_.blocks.size();
+  auto unpack = [&](const std::vector<Mat>& psd, const Vec& lp, double scale, std::vector<Mat>& out) {
+    out.assign(nb, Mat());
+    int offset = 0;
+    for (std::size_t k = 0; k < nb; ++k) {
+      const Block& b = problem_.blocks[k];
+      if (b.kind == BlockKind::psd) {
+        out[k] = psd[static_cast<std::size_t>(block_index_[k])] * scale;
+      } else {
+        out[k] = (lp.segment(offset, b.dim) * scale).asDiagonal();
+        offset += b.dim;
+      }
+    }
+  };
+  std::vector<Mat> Y(psd_.size()), Z(psd_.size());
+  for (std::size_t k = 0; k < psd_.size(); ++k) Y[k] = psd_[k].Y, Z[k] = psd_[k].Z;
+  if (status == Status::primal_infeasible) {
+    unpack(Y, lp_.y, 1.0 / f0y_, sol.primal_infeasibility_certificate);
+    sol.certificate_residual = cert_primal_;
+  } else if (status == Status::dual_infeasible) {
+    const double cx = problem_.c.dot(x_);
+    sol.dual_infeasibility_certificate = x_ / (-cx);
+    sol.certificate_residual = cert_dual_;
+  }
+  const bool use_best = status != Status::solved && status != Status::primal_infeasible &&
+                        status != Status::dual_infeasible && best_x_.size() == x_.size() && !best_Y_.empty();
+  if (use_best || (psd_.empty() && best_x_.size() == x_.size() && status != Status::solved &&
+                   status != Status::primal_infeasible && status != Status::dual_infeasible)) {
+    unpack(best_Y_, best_lpy_, 1.0 / best_tau_, sol.Y);
+    unpack(best_Z_, best_lpz_, 1.0 / best_tau_, sol.Z);
+    sol.x = best_x_ / best_tau_;
+  } else {
+    unpack(Y, lp_.y, 1.0 / tau_, sol.Y);
+    unpack(Z, lp_.z, 1.0 / tau_, sol.Z);
+    sol.x = x_ / tau_;
+  }
+  info.dimacs = dimacs_errors(problem_, sol.x, sol.Z, sol.Y);
+  info.primal_objective = m_ > 0 ? problem_.c.dot(sol.x) : 0.0;
+  double f0y = 0;
+  for (const Entry& e : problem_.entries)
+    if (e.matrix == 0) f0y += (e.row == e.col ? 1.0 : 2.0) * e.value * sol.Y[static_cast<std::size_t>(e.block)](e.row, e.col);
+  info.dual_objective = f0y;
+  // A best iterate that meets the tolerance after all (e.g. at the iteration limit) is solved.
+  double worst = 0;
+  for (double e : info.dimacs) worst = std::max(worst, std::fabs(e));
+  if (status == Status::solved && worst > settings_.tolerance) status = Status::solved_inaccurate;
+  if ((status == Status::numerical_error || status == Status::max_iterations || status == Status::time_limit ||
+       status == Status::solved_inaccurate)) {
+    if (worst <= settings_.tolerance) status = Status::solved;
+    else if (worst <= settings_.inaccurate_tolerance) status = Status::solved_inaccurate;
+  }
+  info.status = status;
+  info.message = message;
+  info.schur_seconds = t_schur_;
+  info.factor_seconds = t_factor_;
+  info.step_seconds = t_step_;
+  info.sparse_schur = schur_ && schur_->sparse();
+}
+
+Result Solver::run() {
+  const auto start = Clock::now();
+  Result result;
+  setup();
+  Status status = Status::max_iterations;
+  std::string message = "the iteration limit was reached";
+  int iter = 0;
+  int stalls = 0;
+  double previous_err = std::numeric_limits<double>::infinity();
+  if (log_ && settings_.verbosity > 0)
+    *log_ << " it      primal obj        dual obj   p.infeas  d.infeas       gap        mu       tau     kappa   step\n";
+  double last_alpha = 0;
+  for (;; ++iter) {
+    const auto ts = Clock::now();
+    residuals();
+    const double err = std::max({err1_, err3_, std::fabs(err5_), err6_});
+    save_best(err);
+    if (log_ && settings_.verbosity > 0) {
+      *log_ << std::setw(3) << iter << std::scientific << std::setprecision(8) << std::setw(16) << pobj_
+            << std::setw(16) << dobj_ << std::setprecision(2) << std::setw(10) << err1_ << std::setw(10) << err3_
+            << std::setw(10) << err5_ << std::setw(10) << mu_ << std::setw(10) << tau_ << std::setw(10) << kappa_
+            << std::defaultfloat << std::setw(7) << std::setprecision(3) << last_alpha << '\n';
+    }
+    t_step_ += seconds_since(ts);
+    if (err <= settings_.tolerance) {
+      status = Status::solved;
+      message = "all errors are below the tolerance";
+      break;
+    }
+    if (cert_primal_ <= settings_.infeasibility_tolerance) {
+      status = Status::primal_infeasible;
+      message = "found Y >= 0 with <F0,Y> = 1 and A(Y) = 0 within the tolerance";
+      break;
+    }
+    if (cert_dual_ <= settings_.infeasibility_tolerance) {
+      status = Status::dual_infeasible;
+      message = "found x with c'x = -1 and sum x_i F_i >= 0 within the tolerance";
+      break;
+    }
+    if (iter >= settings_.max_iterations) break;
+    if (settings_.time_limit_seconds > 0 && seconds_since(start) > settings_.time_limit_seconds) {
+      status = Status::time_limit;
+      message = "the time limit was reached";
+      break;
+    }
+    // Stop when the errors have not improved for several iterations.
+    if (err < 0.9 * previous_err) stalls = 0;
+    else if (++stalls >= 8) {
+      status = Status::numerical_error;
+      message = "no progress in 8 iterations";
+      break;
+    }
+    previous_err = std::min(previous_err, err);
+
+    const auto t1 = Clock::now();
+    scaling();
+    t_step_ += seconds_since(t1);
+    assemble_schur();
+    const auto tf = Clock::now();
+    const bool factored = schur_->factor();
+    if (factored) prepare_tau_elimination();
+    t_factor_ += seconds_since(tf);
+    if (!factored || !q_.allFinite()) {
+      status = Status::numerical_error;
+      message = "the Schur complement could not be factored";
+      break;
+    }
+    const auto t2 = Clock::now();
+    // Predictor (affine scaling): G = −Λ, rτ = −τκ, η = 1.
+    for (auto& b : psd_) b.G = -b.lambda.asDiagonal().toDenseMatrix();
+    lp_.g = -lp_.lambda;
+    direction(1.0, -tau_ * kappa_);
+    const double alpha_a = std::min(1.0, max_step());
+    double mu_a = (tau_ + alpha_a * dtau_) * (kappa_ + alpha_a * dkappa_);
+    for (auto& b : psd_)
+      mu_a += ((b.lambda.asDiagonal().toDenseMatrix() + alpha_a * b.dYt).array() *
+               (b.lambda.asDiagonal().toDenseMatrix() + alpha_a * b.dZt).array())
+                  .sum();
+    mu_a += ((lp_.lambda + alpha_a * lp_.dyt).array() * (lp_.lambda + alpha_a * lp_.dzt).array()).sum();
+    mu_a /= (nu_ + 1);
+    const double sigma = std::clamp(std::pow(std::max(mu_a, 0.0) / mu_, 3.0), 0.0, 1.0);
+    // Corrector: Λ∘(dỸ + dZ̃) = σμI − Λ² − dỸₐ∘dZ̃ₐ.
+    for (auto& b : psd_) {
+      Mat corr = 0.5 * (b.dYt * b.dZt + b.dZt * b.dYt);
+      Mat g(b.n, b.n);
+      for (int j = 0; j < b.n; ++j)
+        for (int i = 0; i < b.n; ++i) {
+          const double rc = (i == j ? sigma * mu_ - b.lambda[i] * b.lambda[i] : 0.0) - corr(i, j);
+          g(i, j) = 2.0 * rc / (b.lambda[i] + b.lambda[j]);
+        }
+      b.G = std::move(g);
+    }
+    lp_.g = ((sigma * mu_ - lp_.lambda.array().square() - lp_.dyt.array() * lp_.dzt.array()) / lp_.lambda.array()).matrix();
+    const double rtau = sigma * mu_ - tau_ * kappa_ - dtau_ * dkappa_;
+    direction(1.0 - sigma, rtau);
+    double alpha = std::min(1.0, settings_.step_fraction * max_step());
+    bool moved = false;
+    for (int tries = 0; tries < 30 && alpha > 1e-12; ++tries, alpha *= 0.7)
+      if (take_step(alpha)) {
+        moved = true;
+        break;
+      }
+    t_step_ += seconds_since(t2);
+    last_alpha = moved ? alpha : 0.0;
+    if (!moved) {
+      status = Status::numerical_error;
+      message = "no step keeps the iterate positive definite";
+      break;
+    }
+  }
+  result.info.iterations = iter;
+  fill_result(result, status, message);
+  result.info.seconds = seconds_since(start);
+  return result;
+}
+
+}  // namespace
+
+std::array<double, 6> dimacs_errors(const Problem& problem, const Vec& x, const std::vector<Mat>& Z,
+                                    const std::vector<Mat>& Y) {
+  const int m = problem.num_variables;
+  const std::size_t nb = problem.blocks.size();
+  const double c_norm = m > 0 ? problem.c.lpNorm<Eigen::Infinity>() : 0.0;
+  double f0_norm = 0;
+  Vec ay = -problem.c;
+  std::vector<Mat> rd(nb);
+  for (std::size_t k = 0; k < nb; ++k) rd[k] = -Z[k];
+  double f0y = 0;
+  for (const Entry& e : problem.entries) {
+    const auto k = static_cast<std::size_t>(e.block);
+    const double yv = (e.row == e.col ? 1.0 : 2.0) * e.value * Y[k](e.row, e.col);
+    const double coeff = e.matrix == 0 ? -1.0 : x[e.matrix - 1];
+    rd[k](e.row, e.col) += coeff * e.value;
+    if (e.row != e.col) rd[k](e.col, e.row) += coeff * e.value;
+    if (e.matrix == 0) {
+      f0y += yv;
+      f0_norm = std::max(f0_norm, std::fabs(e.value));
+    } else {
+      ay[e.matrix - 1] += yv;
+    }
+  }
+  double rd2 = 0, yz = 0, ymin = 0, zmin = 0;
+  for (std::size_t k = 0; k < nb; ++k) {
+    rd2 += rd[k].squaredNorm();
+    yz += (Y[k].array() * Z[k].array()).sum();
+    auto lmin = [](const Mat& M) {
+      Eigen::SelfAdjointEigenSolver<Mat> es(0.5 * (M + M.transpose()), Eigen::EigenvaluesOnly);
+      return es.eigenvalues()[0];
+    };
+    ymin = std::min(ymin, lmin(Y[k]));
+    zmin = std::min(zmin, lmin(Z[k]));
+  }
+  const double cx = m > 0 ? problem.c.dot(x) : 0.0;
+  const double denom = 1 + std::fabs(cx) + std::fabs(f0y);
+  return {ay.norm() / (1 + c_norm), std::max(0.0, -ymin) / (1 + c_norm) + 0.0, std::sqrt(rd2) / (1 + f0_norm),
+          std::max(0.0, -zmin) / (1 + f0_norm) + 0.0, (cx - f0y) / denom, yz / denom};
+}
+
+Result solve(const Problem& problem, const Settings& settings, std::ostream* log) {
+  std::string why;
+  if (!settings.IsValid(&why)) throw std::invalid_argument("invalid SDP settings: " + why);
+  if (why = problem.validate(); !why.empty()) throw std::invalid_argument("invalid SDP problem: " + why);
+  Solver solver(problem, settings, log);
+  return solver.run();
+}
+
+}  // namespace trailercert::sdp

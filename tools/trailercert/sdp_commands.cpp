@@ -1,0 +1,100 @@
+// `trailercert sdp solve FILE.dat-s`: our interior-point solver on an SDPA sparse file.
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+
+#include "cli.hpp"
+#include "trailercert/sdp.hpp"
+
+namespace trailercert::cli {
+
+namespace {
+
+struct SdpSolveOptions {
+  std::string file;
+  bool json = false;
+  double tolerance = sdp::Settings{}.tolerance;
+  int max_iterations = sdp::Settings{}.max_iterations;
+  double time_limit = 0.0;
+  std::string linear_solver = "automatic";
+  bool verbose = false;
+};
+
+// 0 solved; 1 infeasible (a negative answer, with a certificate); 3 anything else.
+int exit_code_for(sdp::Status s) {
+  switch (s) {
+    case sdp::Status::solved: return kOk;
+    case sdp::Status::primal_infeasible:
+    case sdp::Status::dual_infeasible: return kNegative;
+    default: return kInternalError;
+  }
+}
+
+int run_sdp_solve(const SdpSolveOptions& o) {
+  sdp::Settings settings;
+  settings.tolerance = o.tolerance;
+  settings.inaccurate_tolerance = std::max(settings.inaccurate_tolerance, o.tolerance);
+  settings.max_iterations = o.max_iterations;
+  settings.time_limit_seconds = o.time_limit;
+  settings.verbosity = o.verbose ? 1 : 0;
+  settings.linear_solver = o.linear_solver == "dense"    ? sdp::LinearSolver::dense
+                           : o.linear_solver == "sparse" ? sdp::LinearSolver::sparse
+                                                         : sdp::LinearSolver::automatic;
+  std::string why;
+  if (!settings.IsValid(&why)) bad_option("--tol/--max-iter/--time-limit", "", why);
+  sdp::Problem problem;
+  try {
+    problem = sdp::read_sdpa(o.file);
+  } catch (const sdp::FormatError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return kBadInput;
+  }
+  const sdp::Result r = sdp::solve(problem, settings, o.verbose ? &std::cerr : nullptr);
+  const sdp::Info& info = r.info;
+  if (o.json) {
+    nlohmann::json j;
+    j["file"] = o.file;
+    j["status"] = sdp::to_string(info.status);
+    j["message"] = info.message;
+    j["primal_objective"] = finite_or_null(info.primal_objective);
+    j["dual_objective"] = finite_or_null(info.dual_objective);
+    nlohmann::json d = nlohmann::json::array();
+    for (double e : info.dimacs) d.push_back(finite_or_null(e));
+    j["dimacs"] = d;
+    j["iterations"] = info.iterations;
+    j["seconds"] = info.seconds;
+    j["phase_seconds"] = {{"schur", info.schur_seconds}, {"factor", info.factor_seconds}, {"step", info.step_seconds}};
+    j["schur_complement"] = info.sparse_schur ? "sparse" : "dense";
+    j["variables"] = problem.num_variables;
+    j["blocks"] = problem.blocks.size();
+    if (info.status == sdp::Status::primal_infeasible || info.status == sdp::Status::dual_infeasible)
+      j["certificate_residual"] = finite_or_null(r.solution.certificate_residual);
+    print_json(j);
+  } else {
+    std::cout << info.FullReport();
+  }
+  return exit_code_for(info.status);
+}
+
+}  // namespace
+
+void add_sdp_commands(CLI::App& app, int& exit_code) {
+  CLI::App* sdp = app.add_subcommand("sdp", "Our interior-point semidefinite programming solver");
+  sdp->require_subcommand(1);
+  auto opts = std::make_shared<SdpSolveOptions>();
+  CLI::App* solve = sdp->add_subcommand("solve", "Solve an SDP in SDPA sparse format (.dat-s)");
+  solve->add_option("file", opts->file, "SDPA sparse file (.dat-s)")->required();
+  solve->add_flag("--json", opts->json, "machine-readable output");
+  solve->add_option("--tol", opts->tolerance, "tolerance on all six DIMACS errors")->capture_default_str();
+  solve->add_option("--max-iter", opts->max_iterations, "iteration limit")->capture_default_str();
+  solve->add_option("--time-limit", opts->time_limit, "seconds, 0 for none")->capture_default_str();
+  solve->add_option("--linear-solver", opts->linear_solver, "Schur complement factorization")
+      ->check(CLI::IsMember({"automatic", "dense", "sparse"}))
+      ->capture_default_str();
+  solve->add_flag("--verbose", opts->verbose, "one line per iteration on stderr");
+  solve->footer("Exit codes: 0 solved, 1 primal or dual infeasible (certificate found), 2 bad input,\n"
+                "3 not solved to the tolerance (inaccurate, limits, numerical trouble).");
+  solve->callback([opts, &exit_code] { exit_code = run_sdp_solve(*opts); });
+}
+
+}  // namespace trailercert::cli
