@@ -79,26 +79,35 @@ int SchurSystem::position(int i, int j) const {
 bool SchurSystem::factor() {
   regularization_ = 0.0;
   if (m_ == 0) return true;
-  double max_diag = 0.0;
+  // Symmetric diagonal equilibration: factor D^{-1/2} M D^{-1/2}, whose unit diagonal removes
+  // the ill-conditioning that comes only from the scale of the rows (large near the optimum).
+  Eigen::VectorXd diag(m_);
   if (!sparse_) {
     dense_.triangularView<Eigen::StrictlyLower>() = dense_.transpose().triangularView<Eigen::StrictlyLower>();
-    max_diag = dense_.diagonal().cwiseAbs().maxCoeff();
+    diag = dense_.diagonal();
   } else {
-    for (int j = 0; j < m_; ++j) max_diag = std::max(max_diag, std::fabs(values_[static_cast<std::size_t>(colptr_[j + 1] - 1)]));
+    for (int j = 0; j < m_; ++j) diag[j] = values_[static_cast<std::size_t>(colptr_[j + 1] - 1)];
   }
-  if (!(std::isfinite(max_diag))) return false;
-  const double scale = max_diag > 0 ? max_diag : 1.0;
-  // Try unregularized first, then δ = 1e-14, 1e-12, ... × the largest diagonal entry.
-  for (double delta = 0.0; delta <= 1e-4 * scale; delta = (delta == 0.0 ? 1e-14 * scale : delta * 100.0)) {
+  if (!diag.allFinite()) return false;
+  const double largest = diag.cwiseAbs().maxCoeff();
+  for (int i = 0; i < m_; ++i) diag[i] = diag[i] > 1e-300 * std::max(largest, 1e-300) ? diag[i] : std::max(largest, 1.0);
+  equilibration_ = diag.cwiseSqrt().cwiseInverse();
+  if (!sparse_) scaled_ = equilibration_.asDiagonal() * dense_ * equilibration_.asDiagonal();
+  // Try unregularized first, then δ = 1e-15, 1e-13, ... (relative to the unit diagonal).
+  for (double delta = 0.0; delta <= 1e-3; delta = (delta == 0.0 ? 1e-15 : delta * 100.0)) {
     regularization_ = delta;
     if (!sparse_) {
-      Eigen::MatrixXd shifted = dense_;
+      Eigen::MatrixXd shifted = scaled_;
       shifted.diagonal().array() += delta;
       llt_.compute(shifted);
       if (llt_.info() == Eigen::Success) return true;
     } else {
       auto* x = static_cast<double*>(cholmod_->matrix->x);
-      std::copy(values_.begin(), values_.end(), x);
+      for (int j = 0; j < m_; ++j)
+        for (int k = colptr_[j]; k < colptr_[j + 1]; ++k) {
+          const int i = rowind_[static_cast<std::size_t>(k)];
+          x[k] = values_[static_cast<std::size_t>(k)] * equilibration_[i] * equilibration_[j];
+        }
       for (int j = 0; j < m_; ++j) x[colptr_[j + 1] - 1] += delta;
       cholmod_factorize(cholmod_->matrix, cholmod_->factor, &cholmod_->common);
       if (cholmod_->common.status == CHOLMOD_OK && cholmod_->factor->minor == static_cast<std::size_t>(m_)) return true;
@@ -123,8 +132,10 @@ void SchurSystem::multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
 }
 
 void SchurSystem::solve_once(Eigen::VectorXd& b) const {
+  b = b.cwiseProduct(equilibration_);
   if (!sparse_) {
     llt_.solveInPlace(b);
+    b = b.cwiseProduct(equilibration_);
     return;
   }
   auto& c = cholmod_->common;
@@ -133,6 +144,7 @@ void SchurSystem::solve_once(Eigen::VectorXd& b) const {
   cholmod_dense* sol = cholmod_solve(CHOLMOD_A, cholmod_->factor, rhs, &c);
   if (sol) std::copy(static_cast<double*>(sol->x), static_cast<double*>(sol->x) + m_, b.data());
   else b.setConstant(std::numeric_limits<double>::quiet_NaN());
+  b = b.cwiseProduct(equilibration_);
   cholmod_free_dense(&rhs, &c);
   if (sol) cholmod_free_dense(&sol, &c);
 }
@@ -148,7 +160,7 @@ void SchurSystem::solve(Eigen::VectorXd& b) const {
   Eigen::VectorXd residual = rhs - product;
   double norm = residual.lpNorm<Eigen::Infinity>();
   const double floor = 1e-16 * rhs.lpNorm<Eigen::Infinity>();
-  for (int k = 0; k < 4 && norm > floor; ++k) {
+  for (int k = 0; k < 8 && norm > floor; ++k) {
     solve_once(residual);
     if (!residual.allFinite()) break;
     candidate = b + residual;

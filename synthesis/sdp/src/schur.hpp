@@ -42,7 +42,8 @@ class SchurSystem {
   int m_;
   bool sparse_;
   double regularization_ = 0.0;
-  Eigen::MatrixXd dense_;
+  Eigen::MatrixXd dense_, scaled_;
+  Eigen::VectorXd equilibration_;  // D^{-1/2}
   Eigen::LLT<Eigen::MatrixXd> llt_;
   // sparse: upper-triangular CSC
   std::vector<int> colptr_, rowind_;

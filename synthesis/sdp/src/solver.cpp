@@ -11,6 +11,7 @@
 #include <limits>
 #include <ostream>
 #include <sstream>
+#include <type_traits>
 
 #include "schur.hpp"
 #include "trailercert/sdp.hpp"
@@ -53,6 +54,8 @@ bool Settings::IsValid(std::string* reason) const {
     return fail("time_limit_seconds = " + num(time_limit_seconds) + " must be finite and >= 0 (0: none)");
   if (!(step_fraction > 0.5 && step_fraction < 1))
     return fail("step_fraction = " + num(step_fraction) + " must be in (0.5, 1)");
+  if (!(end_game_tolerance >= 0 && end_game_tolerance < 1))
+    return fail("end_game_tolerance = " + num(end_game_tolerance) + " must be in [0, 1)");
   if (!(sparse_density_threshold >= 0 && sparse_density_threshold <= 1))
     return fail("sparse_density_threshold = " + num(sparse_density_threshold) + " must be in [0, 1]");
   if (verbosity < 0) return fail("verbosity = " + std::to_string(verbosity) + " must be >= 0");
@@ -91,7 +94,8 @@ struct Term {
 struct PsdBlock {
   int n = 0;
   std::vector<Term> terms;  // ascending var; F₀ (var m) last when present
-  Mat Y, Z, Ly, Lz, R, Rt, W, rd, dYt, dZt, dY, dZ, G, Yp, Zp, work;
+  Mat Y, Z, Ly, Lz, R, Rt, W, rd, dYt, dZt, dY, dZ, G, Yp, Zp, work, corr;
+  Mat saved_dY, saved_dZ;  // a direction kept while another is tried
   Vec lambda;
 };
 
@@ -100,7 +104,7 @@ struct LpBlock {
   int n = 0;
   std::vector<std::vector<std::pair<int, double>>> rows;  // per index: (var ascending, value)
   std::vector<std::vector<int>> positions;
-  Vec y, z, rd, dyt, dzt, dy, dz, g, r, lambda, yp, zp;
+  Vec y, z, rd, dyt, dzt, dy, dz, g, r, lambda, yp, zp, corr, saved_dy, saved_dz;
 };
 
 double dot_term(const Term& t, const Mat& M) {
@@ -113,23 +117,56 @@ void add_term(const Term& t, double scale, Mat& M) {
   for (std::size_t e = 0; e < t.value.size(); ++e) M(t.row[e], t.col[e]) += scale * t.value[e];
 }
 
+// Small blocks dominate the LMIs synthesis writes (1,024 blocks of 4×4 is typical): the
+// per-block kernels are instantiated for fixed sizes 1..8, where Eigen unrolls and allocates
+// nothing, and for dynamic sizes above.
+template <int N>
+using Fixed = Eigen::Matrix<double, N, N>;
+template <int N>
+auto view(Mat& M) {
+  if constexpr (N == Eigen::Dynamic) return Eigen::Map<Mat>(M.data(), M.rows(), M.cols());
+  else return Eigen::Map<Fixed<N>>(M.data());
+}
+template <int N>
+auto view(const Mat& M) {
+  if constexpr (N == Eigen::Dynamic) return Eigen::Map<const Mat>(M.data(), M.rows(), M.cols());
+  else return Eigen::Map<const Fixed<N>>(M.data());
+}
+template <class F>
+decltype(auto) with_size(Eigen::Index n, F&& f) {
+  switch (n) {
+    case 1: return f(std::integral_constant<int, 1>{});
+    case 2: return f(std::integral_constant<int, 2>{});
+    case 3: return f(std::integral_constant<int, 3>{});
+    case 4: return f(std::integral_constant<int, 4>{});
+    case 5: return f(std::integral_constant<int, 5>{});
+    case 6: return f(std::integral_constant<int, 6>{});
+    case 7: return f(std::integral_constant<int, 7>{});
+    case 8: return f(std::integral_constant<int, 8>{});
+    default: return f(std::integral_constant<int, Eigen::Dynamic>{});
+  }
+}
+
 // Largest α with L Lᵀ + α Δ ⪰ 0, from the eigenvalues of L⁻¹ Δ L⁻ᵀ (∞ when Δ ⪰ 0).  The
 // Cholesky factor of the iterate itself is used, not the scaled point, so that the step is exact
 // even when the scaling matrix is ill-conditioned.
-double max_step_psd(const Mat& L, const Mat& delta, Mat& work) {
-  const Eigen::Index n = L.rows();
-  Mat half = L.triangularView<Eigen::Lower>().solve(delta);
-  work = L.triangularView<Eigen::Lower>().solve(half.transpose());
-  double lmin;
-  if (n == 1)
-    lmin = work(0, 0);
-  else if (n == 2) {
-    const double a = work(0, 0), b = 0.5 * (work(1, 0) + work(0, 1)), d = work(1, 1);
-    lmin = 0.5 * (a + d) - std::sqrt(0.25 * (a - d) * (a - d) + b * b);
-  } else {
-    Eigen::SelfAdjointEigenSolver<Mat> es(work, Eigen::EigenvaluesOnly);
-    lmin = es.eigenvalues()[0];
-  }
+double max_step_psd(const Mat& L, const Mat& delta) {
+  const double lmin = with_size(L.rows(), [&](auto size) {
+    constexpr int N = decltype(size)::value;
+    using M = std::conditional_t<N == Eigen::Dynamic, Mat, Fixed<N>>;
+    const auto l = view<N>(L);
+    M half = l.template triangularView<Eigen::Lower>().solve(view<N>(delta));
+    M work = l.template triangularView<Eigen::Lower>().solve(half.transpose());
+    if constexpr (N == 1) {
+      return work(0, 0);
+    } else if constexpr (N == 2) {
+      const double a = work(0, 0), b = 0.5 * (work(1, 0) + work(0, 1)), d = work(1, 1);
+      return 0.5 * (a + d) - std::sqrt(0.25 * (a - d) * (a - d) + b * b);
+    } else {
+      Eigen::SelfAdjointEigenSolver<M> es(work, Eigen::EigenvaluesOnly);
+      return es.eigenvalues()[0];
+    }
+  });
   return lmin < 0 ? -1.0 / lmin : std::numeric_limits<double>::infinity();
 }
 
@@ -152,11 +189,13 @@ class Solver {
   void scaling();
   void assemble_schur();
   void direction(double eta, double rtau);
-  void solve_reduced(const Vec& r1, double r3);
   void prepare_tau_elimination();
-  void reduced_residual(const Vec& r1, double r3, Vec& e1, double& e3);
+  void build_direction(const Vec& dx, double dtau, double eta, bool with_g);
+  void direction_products(Vec& ay, double& f0y) const;
   double max_step() const;
   bool take_step(double alpha);
+  void save_direction();
+  void restore_direction();
   void save_best(double err);
   void fill_result(Result& r, Status status, const std::string& message);
 
@@ -173,7 +212,9 @@ class Solver {
   LpBlock lp_;
   std::unique_ptr<detail::SchurSystem> schur_;
 
-  Vec x_, dx_, rp_, u_, q_, p_, rhs_;
+  Vec x_, dx_, rp_, u_, q_, p_, rhs_, saved_dx_;
+  double saved_dtau_ = 0, saved_dkappa_ = 0;
+  bool fixed_tau_ = false;  // the end game: τ frozen, κ dropped (see run())
   double den_ = 0, tau_ = 1, kappa_ = 1, dtau_ = 0, dkappa_ = 0, rg_ = 0, mu_ = 1, g0_ = 0;
   double c_norm_ = 0, f0_norm_ = 0;
   // Current objectives and errors (normalized by τ).
@@ -379,7 +420,7 @@ void Solver::residuals() {
   yz_ += lp_.y.dot(lp_.z);
   const double cx = m_ > 0 ? problem_.c.dot(x_) : 0.0;
   rg_ = f0y_ - cx - kappa_;
-  mu_ = (yz_ + tau_ * kappa_) / (nu_ + 1);
+  mu_ = (yz_ + tau_ * kappa_) / (nu_ + (fixed_tau_ ? 0.0 : 1.0));
 
   pobj_ = cx / tau_;
   dobj_ = f0y_ / tau_;
@@ -414,21 +455,37 @@ void Solver::residuals() {
 // Nesterov–Todd scaling: R with R⁻¹ Y R⁻ᵀ = Rᵀ Z R = Λ, W = R Rᵀ so that W Z W = Y.
 void Solver::scaling() {
   for (auto& b : psd_) {
-    b.work.noalias() = b.Lz.transpose() * b.Ly;
-    Mat V;
-    if (b.n <= 16) {
-      Eigen::JacobiSVD<Mat> svd(b.work, Eigen::ComputeFullV);
-      b.lambda = svd.singularValues();
-      V = svd.matrixV();
-    } else {
-      Eigen::BDCSVD<Mat> svd(b.work, Eigen::ComputeFullV);
-      b.lambda = svd.singularValues();
-      V = svd.matrixV();
-    }
-    b.R.noalias() = b.Ly * V;
-    b.R = b.R * b.lambda.cwiseSqrt().cwiseInverse().asDiagonal();
-    b.Rt = b.R.transpose();
-    b.W.noalias() = b.R * b.Rt;
+    b.R.resize(b.n, b.n);
+    b.Rt.resize(b.n, b.n);
+    b.W.resize(b.n, b.n);
+    b.lambda.resize(b.n);
+    with_size(b.n, [&](auto size) {
+      constexpr int N = decltype(size)::value;
+      using M = std::conditional_t<N == Eigen::Dynamic, Mat, Fixed<N>>;
+      const M B = view<N>(b.Lz).transpose() * view<N>(b.Ly);
+      M V;
+      if constexpr (N == 1) {  // both factors are positive scalars
+        b.lambda[0] = B(0, 0);
+        V(0, 0) = 1.0;
+      } else if constexpr (N != Eigen::Dynamic) {
+        Eigen::JacobiSVD<M> svd(B, Eigen::ComputeFullV);
+        b.lambda = svd.singularValues();
+        V = svd.matrixV();
+      } else if (b.n <= 16) {
+        Eigen::JacobiSVD<M> svd(B, Eigen::ComputeFullV);
+        b.lambda = svd.singularValues();
+        V = svd.matrixV();
+      } else {
+        Eigen::BDCSVD<M> svd(B, Eigen::ComputeFullV);
+        b.lambda = svd.singularValues();
+        V = svd.matrixV();
+      }
+      auto R = view<N>(b.R);
+      R.noalias() = view<N>(b.Ly) * V;
+      for (int j = 0; j < b.n; ++j) R.col(j) /= std::sqrt(b.lambda[j]);
+      view<N>(b.Rt) = R.transpose();
+      view<N>(b.W).noalias() = R * R.transpose();
+    });
   }
   lp_.r = (lp_.y.array() / lp_.z.array()).sqrt();
   lp_.lambda = (lp_.y.array() * lp_.z.array()).sqrt();
@@ -532,114 +589,127 @@ void Solver::prepare_tau_elimination() {
   den_ = norm2 + std::max(0.0, m_ > 0 ? problem_.c.dot(w) : 0.0);
 }
 
-// (dx, dτ) for the reduced system with right-hand sides (r1, r3); see docs/sdp.md.
-void Solver::solve_reduced(const Vec& r1, double r3) {
-  const auto ts = Clock::now();
-  p_ = r1;
-  schur_->solve(p_);
-  t_factor_ += seconds_since(ts);
-  const Vec uc = u_.head(m_) + problem_.c;
-  dtau_ = (r3 + uc.dot(p_)) / (den_ + kappa_ / tau_);
-  dx_ = p_ + q_ * dtau_;
-}
-
-// The residual of the current (dx, dτ) in the reduced system, with the exact operator.
-void Solver::reduced_residual(const Vec& r1, double r3, Vec& e1, double& e3) {
-  e1 = r1 - problem_.c * dtau_;
-  e3 = r3 + (m_ > 0 ? problem_.c.dot(dx_) : 0.0) - (kappa_ / tau_) * dtau_;
-  for (auto& b : psd_) {
-    b.work.setZero(b.n, b.n);
-    for (const Term& t : b.terms) add_term(t, t.var < m_ ? dx_[t.var] : -dtau_, b.work);
-    b.work = b.W * b.work * b.W;
-    for (const Term& t : b.terms) {
-      const double s = dot_term(t, b.work);
-      if (t.var < m_) e1[t.var] -= s;
-      else e3 += s;
-    }
-  }
-  for (int l = 0; l < lp_.n; ++l) {
-    const auto& row = lp_.rows[static_cast<std::size_t>(l)];
-    double nl = 0;
-    for (auto [var, v] : row) nl += v * (var < m_ ? dx_[var] : -dtau_);
-    nl *= lp_.y[l] / lp_.z[l];
-    for (auto [var, v] : row) {
-      if (var < m_) e1[var] -= v * nl;
-      else e3 += v * nl;
-    }
-  }
-}
-
 // The Newton direction for the complementarity right-hand side held in b.G (scaled space) and
 // lp_.g, residual weight η and the τκ right-hand side rτ.
 void Solver::direction(double eta, double rtau) {
-  // T = R (G − η Rᵀ rd R) Rᵀ; rhs = A(T) + η rp; t₀ = ⟨F₀, T⟩.
+  // rhs = A(T) + η rp with T = R (G − η Rᵀ rd R) Rᵀ.
   rhs_ = eta * rp_;
-  double t0 = 0;
   for (auto& b : psd_) {
-    b.work.noalias() = b.Rt * b.rd * b.R;
-    b.work = b.G - eta * b.work;
-    b.dY.noalias() = b.R * b.work * b.Rt;  // T, kept in dY for the moment
-    for (const Term& t : b.terms) {
-      const double s = dot_term(t, b.dY);
-      if (t.var < m_) rhs_[t.var] += s;
-      else t0 += s;
-    }
+    b.dY.resize(b.n, b.n);
+    with_size(b.n, [&](auto size) {
+      constexpr int N = decltype(size)::value;
+      using M = std::conditional_t<N == Eigen::Dynamic, Mat, Fixed<N>>;
+      const auto R = view<N>(b.R);
+      const M scaled = view<N>(b.G) - eta * (R.transpose() * view<N>(b.rd) * R);
+      view<N>(b.dY).noalias() = R * scaled * R.transpose();
+    });
+    for (const Term& t : b.terms)
+      if (t.var < m_) rhs_[t.var] += dot_term(t, b.dY);
   }
-  Vec tlp = lp_.r.cwiseProduct(lp_.g) - eta * lp_.r.cwiseProduct(lp_.r).cwiseProduct(lp_.rd);
+  const Vec tlp = lp_.r.cwiseProduct(lp_.g) - eta * lp_.r.cwiseProduct(lp_.r).cwiseProduct(lp_.rd);
   for (int l = 0; l < lp_.n; ++l)
-    for (auto [var, v] : lp_.rows[static_cast<std::size_t>(l)]) {
+    for (auto [var, v] : lp_.rows[static_cast<std::size_t>(l)])
       if (var < m_) rhs_[var] += v * tlp[l];
-      else t0 += v * tlp[l];
-    }
-  const double rhs3 = -eta * rg_ - t0 + rtau / tau_;
-  solve_reduced(rhs_, rhs3);
-  // Iterative refinement of the reduced system against the exact operator
-  // (dx, dτ) ↦ (A(W N W) + c dτ, −⟨F₀, W N W⟩ − cᵀdx + (κ/τ) dτ),  N = A*(dx) − F₀dτ,
-  // so that the residuals fall as the step promises even when M carries rounding error.
-  for (int round = 0; round < 2; ++round) {
-    Vec e1;
-    double e3;
-    reduced_residual(rhs_, rhs3, e1, e3);
-    const double scale = 1e-14 * (1 + rhs_.lpNorm<Eigen::Infinity>());
-    if (e1.size() == 0 || e1.lpNorm<Eigen::Infinity>() <= scale) break;
-    const Vec dx0 = dx_;
-    const double dtau0 = dtau_;
-    solve_reduced(e1, e3);
-    dx_ += dx0;
-    dtau_ += dtau0;
+  const double pivot = den_ + kappa_ / tau_;
+  Vec ay;
+  double f0y = 0;
+  // dx = p + q dτ with p = M⁻¹ rhs.  The τ equation needs ⟨F₀, dY⟩; it is evaluated on the
+  // direction itself (formed in the scaled space), not as t₀ − uᵀp, which cancels.
+  auto solve_tau = [&](const Vec& rhs1, double rhs3, double eta_rd, bool with_g) {
+    const auto ts = Clock::now();
+    p_ = rhs1;
+    schur_->solve(p_);
+    t_factor_ += seconds_since(ts);
+    build_direction(p_, 0.0, eta_rd, with_g);
+    direction_products(ay, f0y);
+    const double cp = m_ > 0 ? problem_.c.dot(p_) : 0.0;
+    const double dtau = fixed_tau_ ? 0.0 : (rhs3 - f0y + cp) / pivot;
+    return std::make_pair(Vec(p_ + q_ * dtau), dtau);
+  };
+  auto [dx, dtau] = solve_tau(rhs_, -eta * rg_ + rtau / tau_, eta, true);
+  dx_ = dx;
+  dtau_ = dtau;
+  dkappa_ = fixed_tau_ ? 0.0 : (rtau - kappa_ * dtau_) / tau_;
+  build_direction(dx_, dtau_, eta, true);
+  // Iterative refinement against the equations themselves: E1 = A(dY) − c dτ + η rp and
+  // E3 = ⟨F₀,dY⟩ − cᵀdx − dκ + η rg, evaluated on the direction that will be applied.
+  // A correction is worth its cost only when the error is not small against what the step is
+  // to achieve: the residual reduction η·rp, η·rg, or the tolerance itself.
+  const double e1_ok = 1e-3 * (eta * rp_.lpNorm<Eigen::Infinity>() + settings_.tolerance * tau_ * (1 + c_norm_));
+  const double e3_ok = 1e-3 * (eta * std::fabs(rg_) + settings_.tolerance * tau_ * (1 + std::fabs(pobj_)));
+  for (int round = 0; round < 2 && m_ > 0; ++round) {
+    direction_products(ay, f0y);
+    const Vec e1 = ay - problem_.c * dtau_ + eta * rp_;
+    const double e3 = fixed_tau_ ? 0.0 : f0y - problem_.c.dot(dx_) - dkappa_ + eta * rg_;
+    if (e1.lpNorm<Eigen::Infinity>() <= e1_ok && std::fabs(e3) <= e3_ok) break;
+    const Vec dx_before = dx_;
+    const double dtau_before = dtau_;
+    auto [cx, ct] = solve_tau(e1, -e3, 0.0, false);
+    dx_ = dx_before + cx;
+    dtau_ = dtau_before + ct;
+    dkappa_ = fixed_tau_ ? 0.0 : (rtau - kappa_ * dtau_) / tau_;
+    build_direction(dx_, dtau_, eta, true);
   }
-  dkappa_ = (rtau - kappa_ * dtau_) / tau_;
+}
 
-  // dZ = A*(dx) − F₀ dτ + η rd;  dZ̃ = Rᵀ dZ R;  dỸ = G − dZ̃;  dY = R dỸ Rᵀ.
+// dZ = η rd + A*(dx) − F₀ dτ;  dZ̃ = Rᵀ dZ R;  dỸ = G − dZ̃ (G omitted for corrections);
+// dY = R dỸ Rᵀ.  The complementarity equation holds by construction.
+void Solver::build_direction(const Vec& dx, double dtau, double eta, bool with_g) {
   for (auto& b : psd_) {
     b.dZ = eta * b.rd;
-    for (const Term& t : b.terms) add_term(t, t.var < m_ ? dx_[t.var] : -dtau_, b.dZ);
-    b.dZt.noalias() = b.Rt * b.dZ * b.R;
-    b.dYt = b.G - b.dZt;
-    b.dY.noalias() = b.R * b.dYt * b.Rt;
+    for (const Term& t : b.terms) add_term(t, t.var < m_ ? dx[t.var] : -dtau, b.dZ);
+    b.dZt.resize(b.n, b.n);
+    b.dYt.resize(b.n, b.n);
+    b.dY.resize(b.n, b.n);
+    with_size(b.n, [&](auto size) {
+      constexpr int N = decltype(size)::value;
+      const auto R = view<N>(b.R);
+      auto dzt = view<N>(b.dZt);
+      auto dyt = view<N>(b.dYt);
+      dzt.noalias() = R.transpose() * view<N>(b.dZ) * R;
+      if (with_g) dyt = view<N>(b.G) - dzt;
+      else dyt = -dzt;
+      view<N>(b.dY).noalias() = R * dyt * R.transpose();
+    });
   }
   lp_.dz = eta * lp_.rd;
   for (int l = 0; l < lp_.n; ++l)
-    for (auto [var, v] : lp_.rows[static_cast<std::size_t>(l)]) lp_.dz[l] += v * (var < m_ ? dx_[var] : -dtau_);
+    for (auto [var, v] : lp_.rows[static_cast<std::size_t>(l)]) lp_.dz[l] += v * (var < m_ ? dx[var] : -dtau);
   lp_.dzt = lp_.r.cwiseProduct(lp_.dz);
-  lp_.dyt = lp_.g - lp_.dzt;
+  lp_.dyt = with_g ? Vec(lp_.g - lp_.dzt) : Vec(-lp_.dzt);
   lp_.dy = lp_.r.cwiseProduct(lp_.dyt);
+}
+
+// A(dY) and ⟨F₀, dY⟩ of the current direction.
+void Solver::direction_products(Vec& ay, double& f0y) const {
+  ay = Vec::Zero(m_);
+  f0y = 0;
+  for (const auto& b : psd_)
+    for (const Term& t : b.terms) {
+      const double v = dot_term(t, b.dY);
+      if (t.var < m_) ay[t.var] += v;
+      else f0y += v;
+    }
+  for (int l = 0; l < lp_.n; ++l)
+    for (auto [var, v] : lp_.rows[static_cast<std::size_t>(l)]) {
+      if (var < m_) ay[var] += v * lp_.dy[l];
+      else f0y += v * lp_.dy[l];
+    }
 }
 
 // The largest step that keeps Y, Z, τ and κ in their cones (one common step: the embedding
 // couples primal and dual through τ and κ).
 double Solver::max_step() const {
   double ay = std::numeric_limits<double>::infinity(), az = ay;
-  Mat work;
   for (const auto& b : psd_) {
-    ay = std::min(ay, max_step_psd(b.Ly, b.dY, work));
-    az = std::min(az, max_step_psd(b.Lz, b.dZ, work));
+    ay = std::min(ay, max_step_psd(b.Ly, b.dY));
+    az = std::min(az, max_step_psd(b.Lz, b.dZ));
   }
   ay = std::min(ay, max_step_lp(lp_.y, lp_.dy));
   az = std::min(az, max_step_lp(lp_.z, lp_.dz));
   double a = std::min(ay, az);
   if (dtau_ < 0) a = std::min(a, -tau_ / dtau_);
-  if (dkappa_ < 0) a = std::min(a, -kappa_ / dkappa_);
+  if (!fixed_tau_ && dkappa_ < 0) a = std::min(a, -kappa_ / dkappa_);
   return a;
 }
 
@@ -648,16 +718,24 @@ bool Solver::take_step(double alpha) {
   for (auto& b : psd_) {
     b.Yp = b.Y + alpha * b.dY;
     b.Zp = b.Z + alpha * b.dZ;
-    Eigen::LLT<Mat> ly(b.Yp), lz(b.Zp);
-    if (ly.info() != Eigen::Success || lz.info() != Eigen::Success) return false;
-    b.work = ly.matrixL();
-    b.G = lz.matrixL();
+    b.work.resize(b.n, b.n);
+    b.G.resize(b.n, b.n);
+    const bool ok = with_size(b.n, [&](auto size) {
+      constexpr int N = decltype(size)::value;
+      using M = std::conditional_t<N == Eigen::Dynamic, Mat, Fixed<N>>;
+      Eigen::LLT<M> ly(view<N>(b.Yp)), lz(view<N>(b.Zp));
+      if (ly.info() != Eigen::Success || lz.info() != Eigen::Success) return false;
+      view<N>(b.work) = ly.matrixL();
+      view<N>(b.G) = lz.matrixL();
+      return true;
+    });
+    if (!ok) return false;
   }
   lp_.yp = lp_.y + alpha * lp_.dy;
   lp_.zp = lp_.z + alpha * lp_.dz;
   if ((lp_.yp.array() <= 0).any() || (lp_.zp.array() <= 0).any()) return false;
   const double tau = tau_ + alpha * dtau_, kappa = kappa_ + alpha * dkappa_;
-  if (!(tau > 0) || !(kappa > 0)) return false;
+  if (!(tau > 0) || (!fixed_tau_ && !(kappa > 0))) return false;
   for (auto& b : psd_) {
     std::swap(b.Y, b.Yp);
     std::swap(b.Z, b.Zp);
@@ -670,6 +748,19 @@ bool Solver::take_step(double alpha) {
   tau_ = tau;
   kappa_ = kappa;
   return true;
+}
+
+void Solver::save_direction() {
+  for (auto& b : psd_) b.saved_dY = b.dY, b.saved_dZ = b.dZ;
+  lp_.saved_dy = lp_.dy, lp_.saved_dz = lp_.dz;
+  saved_dx_ = dx_, saved_dtau_ = dtau_, saved_dkappa_ = dkappa_;
+}
+
+void Solver::restore_direction() {
+  for (auto& b : psd_) std::swap(b.dY, b.saved_dY), std::swap(b.dZ, b.saved_dZ);
+  std::swap(lp_.dy, lp_.saved_dy), std::swap(lp_.dz, lp_.saved_dz);
+  std::swap(dx_, saved_dx_);
+  dtau_ = saved_dtau_, dkappa_ = saved_dkappa_;
 }
 
 void Solver::save_best(double err) {
@@ -799,6 +890,18 @@ Result Solver::run() {
       break;
     }
     previous_err = std::min(previous_err, err);
+    // End game.  Near the optimum of a feasible problem the embedding's Newton system is
+    // nearly singular along its ray (x, Y, Z, τ, κ) ↦ t·(x, Y, Z, τ, κ): dτ grows and the
+    // directions lose digits.  Once the normalized errors are small and κ is negligible, τ is
+    // frozen and κ dropped: the rest is an infeasible-start method on the normalized problem.
+    if (!fixed_tau_ && settings_.end_game_tolerance > 0 && err <= settings_.end_game_tolerance &&
+        kappa_ / tau_ <= settings_.end_game_tolerance * (1 + std::fabs(pobj_))) {
+      fixed_tau_ = true;
+      kappa_ = 0;
+      stalls = 0;
+      if (log_ && settings_.verbosity > 0) *log_ << "     end game: tau frozen\n";
+      residuals();
+    }
 
     const auto t1 = Clock::now();
     scaling();
@@ -825,23 +928,36 @@ Result Solver::run() {
                (b.lambda.asDiagonal().toDenseMatrix() + alpha_a * b.dZt).array())
                   .sum();
     mu_a += ((lp_.lambda + alpha_a * lp_.dyt).array() * (lp_.lambda + alpha_a * lp_.dzt).array()).sum();
-    mu_a /= (nu_ + 1);
+    mu_a /= (nu_ + (fixed_tau_ ? 0.0 : 1.0));
     const double sigma = std::clamp(std::pow(std::max(mu_a, 0.0) / mu_, 3.0), 0.0, 1.0);
-    // Corrector: Λ∘(dỸ + dZ̃) = σμI − Λ² − dỸₐ∘dZ̃ₐ.
-    for (auto& b : psd_) {
-      Mat corr = 0.5 * (b.dYt * b.dZt + b.dZt * b.dYt);
-      Mat g(b.n, b.n);
-      for (int j = 0; j < b.n; ++j)
-        for (int i = 0; i < b.n; ++i) {
-          const double rc = (i == j ? sigma * mu_ - b.lambda[i] * b.lambda[i] : 0.0) - corr(i, j);
-          g(i, j) = 2.0 * rc / (b.lambda[i] + b.lambda[j]);
-        }
-      b.G = std::move(g);
+    // Corrector: Λ∘(dỸ + dZ̃) = σμI − Λ² − w·dỸₐ∘dZ̃ₐ, with w = 1 (Mehrotra).  When the
+    // second-order term makes the step much shorter than the predictor's, it is retried with
+    // w = 0 (pure centring) and the longer of the two steps is kept.
+    const double rtau_center = sigma * mu_ - tau_ * kappa_;
+    const double second_tau = dtau_ * dkappa_;
+    for (auto& b : psd_) b.corr = 0.5 * (b.dYt * b.dZt + b.dZt * b.dYt);
+    lp_.corr = lp_.dyt.cwiseProduct(lp_.dzt);
+    auto corrector = [&](double w) {
+      for (auto& b : psd_) {
+        b.G.resize(b.n, b.n);
+        for (int j = 0; j < b.n; ++j)
+          for (int i = 0; i < b.n; ++i) {
+            const double rc = (i == j ? sigma * mu_ - b.lambda[i] * b.lambda[i] : 0.0) - w * b.corr(i, j);
+            b.G(i, j) = 2.0 * rc / (b.lambda[i] + b.lambda[j]);
+          }
+      }
+      lp_.g = ((sigma * mu_ - lp_.lambda.array().square() - w * lp_.corr.array()) / lp_.lambda.array()).matrix();
+      direction(fixed_tau_ ? 1.0 : 1.0 - sigma, rtau_center - w * second_tau);
+      return max_step();
+    };
+    double step = corrector(1.0);
+    if (std::min(1.0, step) < 0.5 * alpha_a) {
+      save_direction();
+      const double centring = corrector(0.0);
+      if (centring <= step) restore_direction();
+      else step = centring;
     }
-    lp_.g = ((sigma * mu_ - lp_.lambda.array().square() - lp_.dyt.array() * lp_.dzt.array()) / lp_.lambda.array()).matrix();
-    const double rtau = sigma * mu_ - tau_ * kappa_ - dtau_ * dkappa_;
-    direction(1.0 - sigma, rtau);
-    double alpha = std::min(1.0, settings_.step_fraction * max_step());
+    double alpha = std::min(1.0, settings_.step_fraction * step);
     bool moved = false;
     for (int tries = 0; tries < 30 && alpha > 1e-12; ++tries, alpha *= 0.7)
       if (take_step(alpha)) {

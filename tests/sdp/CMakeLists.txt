@@ -1,0 +1,12 @@
+trailercert_add_test(test_sdp
+  SOURCES test_sdpa_format.cpp test_solver.cpp
+  LIBS trailercert::sdp
+  LABELS fast)
+# SDPLIB accuracy: every file in ${TRAILERCERT_SHARED_DIR}/data/sdplib (skipped when absent).
+trailercert_add_test(test_sdplib
+  SOURCES test_sdplib.cpp
+  LIBS trailercert::sdp
+  LABELS sdplib)
+target_compile_definitions(test_sdplib PRIVATE
+  TRAILERCERT_SDPLIB_DIR="${TRAILERCERT_SHARED_DIR}/data/sdplib"
+  TRAILERCERT_LMI_DIR="${TRAILERCERT_SHARED_DIR}/data/lmi")

@@ -1,0 +1,165 @@
+// The SDPA sparse format: round trip, and every malformed-file rule with its line number.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "trailercert/sdp.hpp"
+
+namespace trailercert::sdp {
+namespace {
+
+const char* kSmall =
+    "\"a comment line\"\n"
+    "* another comment\n"
+    "2 = mDIM\n"
+    "2 = nBLOCK\n"
+    "{2, -3}\n"
+    "1.0 -2.5\n"
+    "0 1 1 1 1.0\n"
+    "0 2 3 3 -0.5\n"
+    "1 1 1 2 0.1\n"
+    "2 1 2 2 3.0\n"
+    "2 2 1 1 1e-3\n";
+
+TEST(SdpaFormat, ParsesHeaderPunctuationAndEntries) {
+  Problem p = parse_sdpa(kSmall, "small");
+  EXPECT_EQ(p.num_variables, 2);
+  ASSERT_EQ(p.blocks.size(), 2u);
+  EXPECT_EQ(p.blocks[0].kind, BlockKind::psd);
+  EXPECT_EQ(p.blocks[0].dim, 2);
+  EXPECT_EQ(p.blocks[1].kind, BlockKind::lp);
+  EXPECT_EQ(p.blocks[1].dim, 3);
+  EXPECT_EQ(p.c[0], 1.0);
+  EXPECT_EQ(p.c[1], -2.5);
+  ASSERT_EQ(p.entries.size(), 5u);
+  EXPECT_EQ(p.entries[2].matrix, 1);
+  EXPECT_EQ(p.entries[2].row, 0);
+  EXPECT_EQ(p.entries[2].col, 1);
+  EXPECT_EQ(p.entries[2].value, 0.1);
+  EXPECT_TRUE(p.validate().empty());
+}
+
+TEST(SdpaFormat, LowerTriangleEntriesAreMirrored) {
+  Problem p = parse_sdpa("1\n1\n2\n1\n1 1 2 1 4.0\n");
+  ASSERT_EQ(p.entries.size(), 1u);
+  EXPECT_EQ(p.entries[0].row, 0);
+  EXPECT_EQ(p.entries[0].col, 1);
+}
+
+TEST(SdpaFormat, WriterRoundTripsEveryDoubleExactly) {
+  Problem p;
+  p.num_variables = 2;
+  p.blocks = {{BlockKind::psd, 3}, {BlockKind::lp, 2}};
+  p.c = Eigen::Vector2d(1.0 / 3.0, -std::nextafter(1.0, 2.0));
+  p.add(0, 0, 2, 0, 0.1);
+  p.add(1, 0, 1, 1, 5e-324);
+  p.add(2, 1, 1, 1, -1.7976931348623157e308);
+  p.add(2, 0, 0, 2, std::acos(-1.0));
+  Problem q = parse_sdpa(format_sdpa(p));
+  ASSERT_EQ(q.entries.size(), p.entries.size());
+  EXPECT_EQ(q.c[0], p.c[0]);
+  EXPECT_EQ(q.c[1], p.c[1]);
+  auto key = [](const Entry& e) { return std::make_tuple(e.matrix, e.block, e.row, e.col); };
+  for (const Entry& e : p.entries) {
+    bool found = false;
+    for (const Entry& f : q.entries)
+      if (key(e) == key(f)) {
+        EXPECT_EQ(e.value, f.value);
+        found = true;
+      }
+    EXPECT_TRUE(found);
+  }
+}
+
+TEST(SdpaFormat, WriteIsAtomicAndReadBack) {
+  const auto dir = std::filesystem::temp_directory_path() / "trailercert-sdpa-test";
+  std::filesystem::create_directories(dir);
+  const auto path = (dir / "p.dat-s").string();
+  Problem p = parse_sdpa(kSmall);
+  write_sdpa(p, path);
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+  Problem q = read_sdpa(path);
+  EXPECT_EQ(format_sdpa(p), format_sdpa(q));
+  std::filesystem::remove_all(dir);
+}
+
+struct Malformed {
+  const char* name;
+  const char* text;
+  long line;
+  const char* reason;  // a fragment of the message
+};
+
+void PrintTo(const Malformed& m, std::ostream* os) { *os << m.name; }
+
+class SdpaMalformed : public ::testing::TestWithParam<Malformed> {};
+
+TEST_P(SdpaMalformed, ReportsLineAndReason) {
+  const Malformed& m = GetParam();
+  try {
+    parse_sdpa(m.text, "bad.dat-s");
+    FAIL() << m.name << ": accepted";
+  } catch (const FormatError& e) {
+    EXPECT_EQ(e.line(), m.line) << m.name << ": " << e.what();
+    EXPECT_NE(std::string(e.what()).find(m.reason), std::string::npos) << m.name << ": " << e.what();
+    const std::string where = m.line > 0 ? "bad.dat-s:" + std::to_string(m.line) + ":" : "bad.dat-s:";
+    EXPECT_EQ(std::string(e.what()).rfind(where, 0), 0u) << e.what();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Rules, SdpaMalformed,
+    ::testing::Values(
+        Malformed{"empty", "", 0, "truncated"},
+        Malformed{"m not a number", "two\n1\n2\n1\n", 1, "not an integer"},
+        Malformed{"negative m", "-1\n1\n2\n", 1, "must be in"},
+        Malformed{"no blocks", "1\n0\n2\n1\n", 2, "number of blocks"},
+        Malformed{"block size zero", "1\n2\n2 0\n1\n", 3, "nonzero"},
+        Malformed{"too many block sizes", "1\n1\n2 3\n1\n", 3, "more block sizes"},
+        Malformed{"c too short", "2\n1\n2\n1.0\n", 4, "ends early"},
+        Malformed{"c too long", "1\n1\n2\n1.0 2.0\n", 4, "more than m"},
+        Malformed{"c not a number", "1\n1\n2\nabc\n", 4, "not a number"},
+        Malformed{"c infinite", "1\n1\n2\ninf\n", 4, "finite"},
+        Malformed{"c NaN", "1\n1\n2\nnan\n", 4, "finite"},
+        Malformed{"c overflow", "1\n1\n2\n1e999\n", 4, "finite"},
+        Malformed{"truncated entry", "1\n1\n2\n1\n1 1 1 1\n", 5, "5 fields"},
+        Malformed{"matrix out of range", "1\n1\n2\n1\n2 1 1 1 1.0\n", 5, "matrix number 2"},
+        Malformed{"block out of range", "1\n1\n2\n1\n1 2 1 1 1.0\n", 5, "block number 2"},
+        Malformed{"row out of range", "1\n1\n2\n1\n1 1 3 1 1.0\n", 5, "out of range"},
+        Malformed{"index zero", "1\n1\n2\n1\n1 1 0 1 1.0\n", 5, "out of range"},
+        Malformed{"value not a number", "1\n1\n2\n1\n1 1 1 1 x\n", 5, "not a number"},
+        Malformed{"value NaN", "1\n1\n2\n1\n1 1 1 1 NaN\n", 5, "finite"},
+        Malformed{"fractional index", "1\n1\n2\n1\n1 1 1.5 1 1\n", 5, "not an integer"},
+        Malformed{"off-diagonal LP entry", "1\n1\n-2\n1\n1 1 1 2 1.0\n", 5, "off the diagonal"},
+        Malformed{"entry twice", "1\n1\n2\n1\n1 1 1 2 1.0\n1 1 1 2 2.0\n", 6, "already given on line 5"},
+        Malformed{"asymmetric entry twice", "1\n1\n2\n1\n1 1 1 2 1.0\n1 1 2 1 1.5\n", 6, "mirror"}),
+    [](const ::testing::TestParamInfo<Malformed>& param) {
+      std::string n = param.param.name;
+      for (char& ch : n)
+        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+      return n;
+    });
+
+TEST(SdpaFormat, MissingFileIsAFormatError) {
+  EXPECT_THROW(read_sdpa("/nonexistent/trailercert.dat-s"), FormatError);
+}
+
+TEST(SdpaFormat, ValidateNamesTheRule) {
+  Problem p;
+  p.num_variables = 1;
+  p.blocks = {{BlockKind::psd, 2}};
+  p.c = Eigen::VectorXd::Ones(1);
+  p.entries.push_back({1, 0, 1, 0, 1.0});  // lower triangle given directly
+  EXPECT_NE(p.validate().find("row <= col"), std::string::npos);
+  p.entries = {{1, 0, 0, 1, 1.0}, {1, 0, 0, 1, 2.0}};
+  EXPECT_NE(p.validate().find("given twice"), std::string::npos);
+  p.entries = {{2, 0, 0, 0, 1.0}};
+  EXPECT_NE(p.validate().find(".matrix = 2"), std::string::npos);
+  p.entries.clear();
+  p.c = Eigen::VectorXd::Ones(2);
+  EXPECT_NE(p.validate().find("c has 2 entries"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace trailercert::sdp

@@ -1,0 +1,291 @@
+// The interior-point solver on problems written here: planted optima, degenerate cases, free
+// variables, infeasibility certificates, the dense and sparse Schur paths, settings, statuses.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "sdp_test_support.hpp"
+#include "trailercert/sdp.hpp"
+
+namespace trailercert::sdp {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using testing::combine;
+using testing::inner_products;
+using testing::min_eigenvalue;
+
+double worst(const Info& info) {
+  double w = 0;
+  for (double e : info.dimacs) w = std::max(w, std::fabs(e));
+  return w;
+}
+
+void add_dense(Problem& p, int matrix, int block, const MatrixXd& M) {
+  for (int c = 0; c < M.cols(); ++c)
+    for (int r = 0; r <= c; ++r)
+      if (M(r, c) != 0.0) p.add(matrix, block, r, c, M(r, c));
+}
+
+// A random problem with a known optimal pair: Z* and Y* complementary (Z*Y* = 0) in every
+// block, F₀ = Σ x*ᵢ Fᵢ − Z*, cᵢ = ⟨Fᵢ, Y*⟩, so the optimum is cᵀx* = ⟨F₀, Y*⟩.
+struct Planted {
+  Problem problem;
+  VectorXd x;
+  double optimum = 0;
+};
+
+Planted planted(unsigned seed, const std::vector<int>& psd_sizes, int lp_size, int m) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> uniform(0.5, 2.0);
+  Planted out;
+  Problem& p = out.problem;
+  p.num_variables = m;
+  for (int n : psd_sizes) p.blocks.push_back({BlockKind::psd, n});
+  if (lp_size > 0) p.blocks.push_back({BlockKind::lp, lp_size});
+  out.x = VectorXd(m);
+  for (int i = 0; i < m; ++i) out.x[i] = normal(rng);
+  std::vector<MatrixXd> zstar, ystar;
+  for (const Block& b : p.blocks) {
+    const int n = b.dim;
+    const int rank_z = n / 2;  // Z* has rank n/2, Y* the complementary rank
+    MatrixXd Q = MatrixXd::Identity(n, n);
+    if (b.kind == BlockKind::psd) {
+      MatrixXd G(n, n);
+      for (int i = 0; i < n * n; ++i) G.data()[i] = normal(rng);
+      Q = Eigen::HouseholderQR<MatrixXd>(G).householderQ();
+    }
+    VectorXd dz = VectorXd::Zero(n), dy = VectorXd::Zero(n);
+    for (int i = 0; i < n; ++i) (i < rank_z ? dz[i] : dy[i]) = uniform(rng);
+    zstar.push_back(Q * dz.asDiagonal() * Q.transpose());
+    ystar.push_back(Q * dy.asDiagonal() * Q.transpose());
+  }
+  std::vector<MatrixXd> f0 = zstar;
+  for (auto& M : f0) M = -M;
+  p.c = VectorXd::Zero(m);
+  for (int i = 1; i <= m; ++i)
+    for (std::size_t k = 0; k < p.blocks.size(); ++k) {
+      const int n = p.blocks[k].dim;
+      MatrixXd F(n, n);
+      for (int a = 0; a < n * n; ++a) F.data()[a] = normal(rng);
+      F = 0.5 * (F + F.transpose()).eval();
+      if (p.blocks[k].kind == BlockKind::lp) F = F.diagonal().asDiagonal();
+      add_dense(p, i, static_cast<int>(k), F);
+      f0[k] += out.x[i - 1] * F;
+      p.c[i - 1] += (F.array() * ystar[k].array()).sum();
+    }
+  for (std::size_t k = 0; k < p.blocks.size(); ++k) add_dense(p, 0, static_cast<int>(k), f0[k]);
+  out.optimum = p.c.dot(out.x);
+  return out;
+}
+
+TEST(SdpSolver, PlantedOptimaAreFound) {
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    Planted t = planted(seed, {4, 3, 6}, 5, 12);
+    Result r = solve(t.problem);
+    ASSERT_EQ(r.info.status, Status::solved) << "seed " << seed << "\n" << r.info.FullReport();
+    EXPECT_NEAR(r.info.primal_objective, t.optimum, 1e-7 * (1 + std::fabs(t.optimum))) << seed;
+    EXPECT_NEAR(r.info.dual_objective, t.optimum, 1e-7 * (1 + std::fabs(t.optimum))) << seed;
+    EXPECT_LE(worst(r.info), 1e-7);
+    // With strict complementarity the planted x is the unique optimum.
+    EXPECT_LE((r.solution.x - t.x).lpNorm<Eigen::Infinity>(), 1e-5 * (1 + t.x.lpNorm<Eigen::Infinity>())) << seed;
+    // Independent check of the returned matrices.
+    EXPECT_GE(min_eigenvalue(r.solution.Y), -1e-12);
+    EXPECT_GE(min_eigenvalue(r.solution.Z), -1e-12);
+    VectorXd ay = inner_products(t.problem, r.solution.Y);
+    EXPECT_LE((ay.tail(12) - t.problem.c).norm(), 1e-7 * (1 + t.problem.c.lpNorm<Eigen::Infinity>()));
+  }
+}
+
+TEST(SdpSolver, DenseAndSparseSchurComplementsAgree) {
+  // Many small blocks, each coupling two of many variables: a sparse Schur complement.
+  Problem p;
+  const int nb = 400, m = 401;
+  p.num_variables = m;
+  p.c = VectorXd::Zero(m);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int k = 0; k < nb; ++k) {
+    p.blocks.push_back({BlockKind::psd, 2});
+    // [[1 + x_k, x_{k+1}], [x_{k+1}, 1 − x_k]] ⪰ 0 …  i.e. x_k² + x_{k+1}² ≤ 1 (a disc)
+    p.add(0, k, 0, 0, -1.0);
+    p.add(0, k, 1, 1, -1.0);
+    p.add(k + 1, k, 0, 0, 1.0);
+    p.add(k + 1, k, 1, 1, -1.0);
+    p.add(k + 2, k, 0, 1, 1.0);
+  }
+  for (int i = 0; i < m; ++i) p.c[i] = u(rng);
+  Settings dense, sparse;
+  dense.linear_solver = LinearSolver::dense;
+  sparse.linear_solver = LinearSolver::sparse;
+  Result a = solve(p, dense), b = solve(p, sparse);
+  ASSERT_EQ(a.info.status, Status::solved) << a.info.FullReport();
+  ASSERT_EQ(b.info.status, Status::solved) << b.info.FullReport();
+  EXPECT_FALSE(a.info.sparse_schur);
+  EXPECT_TRUE(b.info.sparse_schur);
+  EXPECT_NEAR(a.info.primal_objective, b.info.primal_objective, 1e-7 * (1 + std::fabs(a.info.primal_objective)));
+  Settings automatic;
+  EXPECT_TRUE(solve(p, automatic).info.sparse_schur) << "a chain of 2x2 blocks should pick CHOLMOD";
+}
+
+TEST(SdpSolver, NoConstraintsFeasibleAndInfeasible) {
+  Problem p;
+  p.num_variables = 0;
+  p.c = VectorXd(0);
+  p.blocks = {{BlockKind::psd, 2}};
+  p.add(0, 0, 0, 0, -1.0);  // Z = −F₀ = I ⪰ 0: feasible, objective 0
+  p.add(0, 0, 1, 1, -2.0);
+  Result r = solve(p);
+  EXPECT_EQ(r.info.status, Status::solved) << r.info.FullReport();
+  EXPECT_NEAR(r.info.primal_objective, 0.0, 1e-12);
+  EXPECT_NEAR(r.info.dual_objective, 0.0, 1e-7);
+
+  p.entries.clear();
+  p.add(0, 0, 0, 0, 1.0);  // Z = −diag(1, −1): not PSD, no x to fix it
+  p.add(0, 0, 1, 1, -1.0);
+  r = solve(p);
+  ASSERT_EQ(r.info.status, Status::primal_infeasible) << r.info.FullReport();
+  const auto& Y = r.solution.primal_infeasibility_certificate;
+  EXPECT_GE(min_eigenvalue(Y), -1e-12);
+  EXPECT_NEAR(inner_products(p, Y)[0], 1.0, 1e-9);
+}
+
+TEST(SdpSolver, ZeroObjectiveIsAFeasibilityProblem) {
+  Planted t = planted(11, {3, 3}, 0, 4);
+  t.problem.c.setZero();
+  Result r = solve(t.problem);
+  ASSERT_EQ(r.info.status, Status::solved) << r.info.FullReport();
+  EXPECT_GE(min_eigenvalue(combine(t.problem, [&](int i) { return i == 0 ? -1.0 : r.solution.x[i - 1]; })), -1e-7);
+  EXPECT_NEAR(r.info.primal_objective, 0.0, 1e-12);
+}
+
+TEST(SdpSolver, DuplicatedConstraintsNeedRegularization) {
+  Planted t = planted(5, {4, 2}, 3, 6);
+  Problem p = t.problem;
+  // Variable 7 repeats variable 1 (same Fᵢ, same cost): the Schur complement is singular.
+  p.num_variables = 7;
+  p.c.conservativeResize(7);
+  p.c[6] = p.c[0];
+  for (const Entry& e : t.problem.entries)
+    if (e.matrix == 1) p.entries.push_back({7, e.block, e.row, e.col, e.value});
+  Result r = solve(p);
+  ASSERT_EQ(r.info.status, Status::solved) << r.info.FullReport();
+  EXPECT_NEAR(r.info.primal_objective, t.optimum, 1e-7 * (1 + std::fabs(t.optimum)));
+  EXPECT_NEAR(r.solution.x[0] + r.solution.x[6], t.x[0], 1e-5);
+}
+
+TEST(SdpSolver, OneByOneBlocksMatchTheLpBlock) {
+  // min x1 + 2 x2  s.t.  x1 ≥ 1, x2 ≥ −1, x1 + x2 ≥ 2   (optimum 1 at x = (3, −1))
+  auto build = [](bool as_lp) {
+    Problem p;
+    p.num_variables = 2;
+    p.c = Eigen::Vector2d(1.0, 2.0);
+    if (as_lp) p.blocks = {{BlockKind::lp, 3}};
+    else p.blocks = {{BlockKind::psd, 1}, {BlockKind::psd, 1}, {BlockKind::psd, 1}};
+    auto at = [&](int i) { return as_lp ? std::make_pair(0, i) : std::make_pair(i, 0); };
+    auto [b0, r0] = at(0);
+    auto [b1, r1] = at(1);
+    auto [b2, r2] = at(2);
+    p.add(1, b0, r0, r0, 1.0), p.add(0, b0, r0, r0, 1.0);
+    p.add(2, b1, r1, r1, 1.0), p.add(0, b1, r1, r1, -1.0);
+    p.add(1, b2, r2, r2, 1.0), p.add(2, b2, r2, r2, 1.0), p.add(0, b2, r2, r2, 2.0);
+    return p;
+  };
+  Result lp = solve(build(true)), psd = solve(build(false));
+  ASSERT_EQ(lp.info.status, Status::solved) << lp.info.FullReport();
+  ASSERT_EQ(psd.info.status, Status::solved) << psd.info.FullReport();
+  EXPECT_NEAR(lp.info.primal_objective, 1.0, 1e-7);
+  EXPECT_NEAR(psd.info.primal_objective, 1.0, 1e-7);
+  EXPECT_NEAR(lp.solution.x[0], 3.0, 1e-6);
+  EXPECT_NEAR(lp.solution.x[1], -1.0, 1e-6);  // a free variable with a negative optimum
+  EXPECT_EQ(lp.solution.Y[0].rows(), 3);    // LP blocks are returned as diagonal matrices
+}
+
+TEST(SdpSolver, FreeVariablesTakeEitherSign) {
+  // min x1 − x2 + 0·x3 s.t. [[1, x1, x2], [x1, 1, 0], [x2, 0, 1]] ⪰ 0: x1² + x2² ≤ 1.
+  // x3 appears nowhere: a free variable with no constraint at all.
+  Problem p;
+  p.num_variables = 3;
+  p.c = Eigen::Vector3d(1.0, -1.0, 0.0);
+  p.blocks = {{BlockKind::psd, 3}};
+  for (int i = 0; i < 3; ++i) p.add(0, 0, i, i, -1.0);
+  p.add(1, 0, 0, 1, 1.0);
+  p.add(2, 0, 0, 2, 1.0);
+  Result r = solve(p);
+  ASSERT_EQ(r.info.status, Status::solved) << r.info.FullReport();
+  EXPECT_NEAR(r.info.primal_objective, -std::sqrt(2.0), 1e-7);
+  EXPECT_NEAR(r.solution.x[0], -std::sqrt(0.5), 1e-6);
+  EXPECT_NEAR(r.solution.x[1], std::sqrt(0.5), 1e-6);
+
+  // Give x3 a cost: the primal is unbounded, with certificate x = (0, 0, −1/c3).
+  p.c[2] = 2.0;
+  r = solve(p);
+  ASSERT_EQ(r.info.status, Status::dual_infeasible) << r.info.FullReport();
+  const VectorXd& d = r.solution.dual_infeasibility_certificate;
+  EXPECT_NEAR(p.c.dot(d), -1.0, 1e-9);
+  EXPECT_GE(min_eigenvalue(combine(p, [&](int i) { return i == 0 ? 0.0 : d[i - 1]; })), -1e-7);
+}
+
+TEST(SdpSolver, LimitsEndWithTheirStatus) {
+  Planted t = planted(3, {5, 5}, 4, 10);
+  Settings s;
+  s.max_iterations = 2;
+  EXPECT_EQ(solve(t.problem, s).info.status, Status::max_iterations);
+  Result r = solve(t.problem);
+  EXPECT_GT(r.info.iterations, 2);
+  EXPECT_GE(r.info.seconds, r.info.schur_seconds);
+  EXPECT_NE(r.info.FullReport().find("solved"), std::string::npos);
+}
+
+TEST(SdpSolver, SettingsAreValidated) {
+  std::string why;
+  EXPECT_TRUE(Settings{}.IsValid(&why)) << why;
+  Settings s;
+  s.tolerance = 0;
+  EXPECT_FALSE(s.IsValid(&why));
+  EXPECT_NE(why.find("tolerance = 0"), std::string::npos);
+  s = {};
+  s.max_iterations = 0;
+  EXPECT_FALSE(s.IsValid(&why));
+  EXPECT_NE(why.find("max_iterations"), std::string::npos);
+  s = {};
+  s.step_fraction = 1.0;
+  EXPECT_FALSE(s.IsValid(&why));
+  s = {};
+  s.time_limit_seconds = -1;
+  EXPECT_FALSE(s.IsValid(&why));
+  Problem p;
+  p.num_variables = 1;
+  p.c = VectorXd::Ones(1);
+  p.blocks = {{BlockKind::psd, 1}};
+  EXPECT_THROW(solve(p, s), std::invalid_argument);
+  p.blocks[0].dim = 0;
+  EXPECT_THROW(solve(p), std::invalid_argument);
+}
+
+TEST(SdpSolver, StatusNames) {
+  EXPECT_EQ(to_string(Status::solved), "solved");
+  EXPECT_EQ(to_string(Status::solved_inaccurate), "solved-inaccurate");
+  EXPECT_EQ(to_string(Status::primal_infeasible), "primal-infeasible");
+  EXPECT_EQ(to_string(Status::dual_infeasible), "dual-infeasible");
+  EXPECT_EQ(to_string(Status::max_iterations), "max-iterations");
+  EXPECT_EQ(to_string(Status::time_limit), "time-limit");
+  EXPECT_EQ(to_string(Status::numerical_error), "numerical-error");
+}
+
+TEST(SdpSolver, DimacsErrorsOfThePlantedPairVanish) {
+  Planted t = planted(9, {3, 4}, 2, 5);
+  Result r = solve(t.problem);
+  ASSERT_EQ(r.info.status, Status::solved) << r.info.FullReport();
+  auto e = dimacs_errors(t.problem, r.solution.x, r.solution.Z, r.solution.Y);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(e[i], r.info.dimacs[i]);
+  // Perturbing x shows up in the LMI residual (error 3).
+  VectorXd x = r.solution.x;
+  x[0] += 1e-3;
+  EXPECT_GT(dimacs_errors(t.problem, x, r.solution.Z, r.solution.Y)[2], 1e-5);
+}
+
+}  // namespace
+}  // namespace trailercert::sdp
