@@ -10,3 +10,12 @@ trailercert_add_test(test_sdplib
 target_compile_definitions(test_sdplib PRIVATE
   TRAILERCERT_SDPLIB_DIR="${TRAILERCERT_SHARED_DIR}/data/sdplib"
   TRAILERCERT_LMI_DIR="${TRAILERCERT_SHARED_DIR}/data/lmi")
+
+# In-process benchmarks (Google Benchmark): built, never run by ctest.
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(bench_sdp bench_sdp.cpp)
+  target_link_libraries(bench_sdp PRIVATE trailercert::sdp benchmark::benchmark)
+  trailercert_use_build_flags(bench_sdp)
+  target_compile_definitions(bench_sdp PRIVATE TRAILERCERT_LMI_DIR="${TRAILERCERT_SHARED_DIR}/data/lmi")
+endif()

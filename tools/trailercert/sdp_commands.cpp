@@ -41,7 +41,15 @@ int run_sdp_solve(const SdpSolveOptions& o) {
                            : o.linear_solver == "sparse" ? sdp::LinearSolver::sparse
                                                          : sdp::LinearSolver::automatic;
   std::string why;
-  if (!settings.IsValid(&why)) bad_option("--tol/--max-iter/--time-limit", "", why);
+  if (!settings.IsValid(&why)) {
+    const std::string option = why.rfind("tolerance", 0) == 0 ? "--tol"
+                               : why.rfind("max_iterations", 0) == 0 ? "--max-iter"
+                                                                     : "--time-limit";
+    bad_option(option, option == "--tol" ? std::to_string(o.tolerance)
+                       : option == "--max-iter" ? std::to_string(o.max_iterations)
+                                                : std::to_string(o.time_limit),
+               why);
+  }
   sdp::Problem problem;
   try {
     problem = sdp::read_sdpa(o.file);
