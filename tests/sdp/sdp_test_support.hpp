@@ -2,6 +2,9 @@
 // computed from the problem data only (not from the solver's internals).
 #pragma once
 
+#include <cctype>
+#include <string>
+
 #include <Eigen/Dense>
 
 #include "trailercert/sdp.hpp"
@@ -44,5 +47,16 @@ inline double max_abs(const std::vector<Eigen::MatrixXd>& blocks) {
   for (const auto& M : blocks) hi = std::max(hi, M.cwiseAbs().maxCoeff());
   return hi;
 }
+
+// gtest parameter names from a display name: "entry twice" → "entry_twice".
+struct NameOf {
+  template <class Info>
+  std::string operator()(const Info& param) const {
+    std::string n = param.param.name;
+    for (char& ch : n)
+      if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+    return n;
+  }
+};
 
 }  // namespace trailercert::sdp::testing

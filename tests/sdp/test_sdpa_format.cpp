@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "sdp_test_support.hpp"
 #include "trailercert/sdp.hpp"
 
 namespace trailercert::sdp {
@@ -134,12 +135,7 @@ INSTANTIATE_TEST_SUITE_P(
         Malformed{"off-diagonal LP entry", "1\n1\n-2\n1\n1 1 1 2 1.0\n", 5, "off the diagonal"},
         Malformed{"entry twice", "1\n1\n2\n1\n1 1 1 2 1.0\n1 1 1 2 2.0\n", 6, "already given on line 5"},
         Malformed{"asymmetric entry twice", "1\n1\n2\n1\n1 1 1 2 1.0\n1 1 2 1 1.5\n", 6, "mirror"}),
-    [](const ::testing::TestParamInfo<Malformed>& param) {
-      std::string n = param.param.name;
-      for (char& ch : n)
-        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-      return n;
-    });
+    testing::NameOf{});
 
 TEST(SdpaFormat, MissingFileIsAFormatError) {
   EXPECT_THROW(read_sdpa("/nonexistent/trailercert.dat-s"), FormatError);

@@ -96,12 +96,7 @@ TEST_P(Sdplib, MatchesTheTable) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Table, Sdplib, ::testing::ValuesIn(table()),
-                         [](const ::testing::TestParamInfo<Row>& param) {
-                           std::string n = param.param.name;
-                           for (char& ch : n)
-                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-                           return n;
-                         });
+                         testing::NameOf{});
 
 TEST(ProjectLmi, TruckDollyTrailerBackwardBox) {
   const std::string path = std::string(TRAILERCERT_LMI_DIR) + "/tdt-backward-box-1024.dat-s";
