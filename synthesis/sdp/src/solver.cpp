@@ -94,7 +94,7 @@ struct Term {
 struct PsdBlock {
   int n = 0;
   std::vector<Term> terms;  // ascending var; F₀ (var m) last when present
-  Mat Y, Z, Ly, Lz, R, Rt, W, rd, dYt, dZt, dY, dZ, G, Yp, Zp, work, corr;
+  Mat Y, Z, Ly, Lz, R, Rt, W, rd, rdt, dYt, dZt, dY, dZ, G, Yp, Zp, work, corr;
   Mat saved_dY, saved_dZ;  // a direction kept while another is tried
   Vec lambda;
 };
@@ -485,6 +485,8 @@ void Solver::scaling() {
       for (int j = 0; j < b.n; ++j) R.col(j) /= std::sqrt(b.lambda[j]);
       view<N>(b.Rt) = R.transpose();
       view<N>(b.W).noalias() = R * R.transpose();
+      b.rdt.resize(b.n, b.n);
+      view<N>(b.rdt).noalias() = R.transpose() * view<N>(b.rd) * R;  // Rᵀ rd R, for both directions
     });
   }
   lp_.r = (lp_.y.array() / lp_.z.array()).sqrt();
@@ -600,7 +602,7 @@ void Solver::direction(double eta, double rtau) {
       constexpr int N = decltype(size)::value;
       using M = std::conditional_t<N == Eigen::Dynamic, Mat, Fixed<N>>;
       const auto R = view<N>(b.R);
-      const M scaled = view<N>(b.G) - eta * (R.transpose() * view<N>(b.rd) * R);
+      const M scaled = view<N>(b.G) - eta * view<N>(b.rdt);
       view<N>(b.dY).noalias() = R * scaled * R.transpose();
     });
     for (const Term& t : b.terms)
@@ -620,10 +622,11 @@ void Solver::direction(double eta, double rtau) {
     p_ = rhs1;
     schur_->solve(p_);
     t_factor_ += seconds_since(ts);
+    if (fixed_tau_) return std::make_pair(Vec(p_), 0.0);
     build_direction(p_, 0.0, eta_rd, with_g);
     direction_products(ay, f0y);
     const double cp = m_ > 0 ? problem_.c.dot(p_) : 0.0;
-    const double dtau = fixed_tau_ ? 0.0 : (rhs3 - f0y + cp) / pivot;
+    const double dtau = (rhs3 - f0y + cp) / pivot;
     return std::make_pair(Vec(p_ + q_ * dtau), dtau);
   };
   auto [dx, dtau] = solve_tau(rhs_, -eta * rg_ + rtau / tau_, eta, true);
@@ -846,6 +849,7 @@ Result Solver::run() {
   int iter = 0;
   int stalls = 0;
   double previous_err = std::numeric_limits<double>::infinity();
+  double previous_tau = 0;
   if (log_ && settings_.verbosity > 0)
     *log_ << " it      primal obj        dual obj   p.infeas  d.infeas       gap        mu       tau     kappa   step\n";
   double last_alpha = 0;
@@ -894,7 +898,11 @@ Result Solver::run() {
     // nearly singular along its ray (x, Y, Z, τ, κ) ↦ t·(x, Y, Z, τ, κ): dτ grows and the
     // directions lose digits.  Once the normalized errors are small and κ is negligible, τ is
     // frozen and κ dropped: the rest is an infeasible-start method on the normalized problem.
-    if (!fixed_tau_ && settings_.end_game_tolerance > 0 && err <= settings_.end_game_tolerance &&
+    // τ must have settled: a τ still shrinking means an ill-posed problem (an optimum at
+    // infinity or no interior), where freezing it would stop progress for good.
+    const bool tau_settled = tau_ >= 0.9 * previous_tau;
+    previous_tau = tau_;
+    if (!fixed_tau_ && settings_.end_game_tolerance > 0 && err <= settings_.end_game_tolerance && tau_settled &&
         kappa_ / tau_ <= settings_.end_game_tolerance * (1 + std::fabs(pobj_))) {
       fixed_tau_ = true;
       kappa_ = 0;

@@ -100,7 +100,7 @@ struct Settings {
   int max_iterations = 100;
   double time_limit_seconds = 0.0;     // 0: none
   double step_fraction = 0.99;         // fraction of the step to the boundary
-  double end_game_tolerance = 1e-6;    // freeze τ below this error (0: never; docs/sdp.md)
+  double end_game_tolerance = 1e-5;    // freeze τ below this error (0: never; docs/sdp.md)
   LinearSolver linear_solver = LinearSolver::automatic;
   double sparse_density_threshold = 0.2;  // automatic: CHOLMOD when the Schur pattern is sparser
   int verbosity = 0;                   // 0 silent, 1 a line per iteration on the log stream
