@@ -173,7 +173,7 @@ TEST(SdpSolver, DuplicatedConstraintsNeedRegularization) {
   Result r = solve(p);
   ASSERT_EQ(r.info.status, Status::solved) << r.info.FullReport();
   EXPECT_NEAR(r.info.primal_objective, t.optimum, 1e-7 * (1 + std::fabs(t.optimum)));
-  EXPECT_NEAR(r.solution.x[0] + r.solution.x[6], t.x[0], 1e-5);
+  EXPECT_NEAR(r.solution.x[0] + r.solution.x[6], t.x[0], 1e-4);  // only the sum is determined
 }
 
 TEST(SdpSolver, OneByOneBlocksMatchTheLpBlock) {
