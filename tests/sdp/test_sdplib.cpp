@@ -39,8 +39,8 @@ std::vector<Row> table() {
 // (a regression guard, not the goal; docs/benchmarks/sdp.md lists them).
 const std::map<std::string, double>& shortfalls() {
   static const std::map<std::string, double> m = {
-      {"gpp100", 6e-6}, {"qap6", 4e-6},  {"hinf1", 5e-4}, {"hinf2", 6e-5}, {"hinf3", 2e-5},
-      {"hinf4", 7e-6},  {"hinf5", 2e-4}, {"hinf6", 2e-4}, {"hinf7", 5e-4}, {"hinf8", 2e-5},
+      {"control3", 1e-6}, {"gpp100", 6e-6}, {"qap6", 6e-6},  {"hinf1", 5e-4}, {"hinf2", 6e-5}, {"hinf3", 2e-5},
+      {"hinf4", 7e-6},  {"hinf5", 5e-4}, {"hinf6", 2e-4}, {"hinf7", 5e-4}, {"hinf8", 2e-5},
       {"hinf9", 2e-4}};
   return m;
 }

@@ -94,7 +94,7 @@ struct Term {
 struct PsdBlock {
   int n = 0;
   std::vector<Term> terms;  // ascending var; F₀ (var m) last when present
-  Mat Y, Z, Ly, Lz, R, Rt, W, rd, rdt, dYt, dZt, dY, dZ, G, Yp, Zp, work, corr;
+  Mat Y, Z, Ly, Lz, R, Rt, W, rd, rdt, F0t, Qz, Qt, dYt, dZt, dY, dZ, G, Yp, Zp, work, corr;
   Mat saved_dY, saved_dZ;  // a direction kept while another is tried
   Vec lambda;
 };
@@ -191,6 +191,7 @@ class Solver {
   void direction(double eta, double rtau);
   void prepare_tau_elimination();
   void build_direction(const Vec& dx, double dtau, double eta, bool with_g);
+  void first_direction(double eta, double rtau);
   void direction_products(Vec& ay, double& f0y) const;
   double max_step() const;
   bool take_step(double alpha);
@@ -280,7 +281,11 @@ void Solver::setup() {
   for (std::size_t k = 0; k < psd_.size(); ++k) {
     PsdBlock& b = psd_[k];
     b.terms = std::move(by_var[k]);
-    std::sort(b.terms.begin(), b.terms.end(), [](const Term& a, const Term& c) { return a.var < c.var; });
+    // Densest first (as SDPA does): a dense Fᵢ — often F₀ — is then formed once as W Fᵢ W
+    // and paired with every sparser term, instead of entering every sparse pair sum.
+    std::sort(b.terms.begin(), b.terms.end(), [](const Term& a, const Term& c) {
+      return a.value.size() != c.value.size() ? a.value.size() > c.value.size() : a.var < c.var;
+    });
     const double n = b.n;
     double later = 0;
     for (auto it = b.terms.rbegin(); it != b.terms.rend(); ++it) {
@@ -295,7 +300,8 @@ void Solver::setup() {
     }
     for (std::size_t a = 0; a < b.terms.size(); ++a)
       for (std::size_t c = a; c < b.terms.size(); ++c)
-        if (b.terms[c].var < m_) pattern.emplace_back(b.terms[a].var, b.terms[c].var);
+        if (b.terms[a].var < m_ && b.terms[c].var < m_)
+          pattern.emplace_back(std::min(b.terms[a].var, b.terms[c].var), std::max(b.terms[a].var, b.terms[c].var));
   }
   for (const auto& row : lp_.rows)
     for (std::size_t a = 0; a < row.size(); ++a)
@@ -475,6 +481,17 @@ void Solver::scaling() {
         Eigen::JacobiSVD<M> svd(B, Eigen::ComputeFullV);
         b.lambda = svd.singularValues();
         V = svd.matrixV();
+      } else if (b.lambda.size() == b.n && b.lambda.minCoeff() > 1e-4 * b.lambda.maxCoeff()) {
+        // Far from the boundary the eigenvectors of BᵀB = Lᵧᵀ Z Lᵧ are V at a fraction of the
+        // SVD's cost; squaring loses the small λ only when they spread over many decades.
+        Eigen::SelfAdjointEigenSolver<M> es(B.transpose() * B);
+        b.lambda = es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+        V = es.eigenvectors();
+        if (!(b.lambda.minCoeff() > 0)) {
+          Eigen::BDCSVD<M> svd(B, Eigen::ComputeFullV);
+          b.lambda = svd.singularValues();
+          V = svd.matrixV();
+        }
       } else {
         Eigen::BDCSVD<M> svd(B, Eigen::ComputeFullV);
         b.lambda = svd.singularValues();
@@ -541,12 +558,12 @@ void Solver::assemble_schur() {
   for (auto& b : psd_) {
     assemble_psd(b, [&](std::size_t a, std::size_t c, double v) {
       const int i = b.terms[a].var, j = b.terms[c].var;
-      if (j == m_) {
-        u_[i] += v;
+      if (i == m_ || j == m_) {
+        u_[i == m_ ? j : i] += v;  // u[m] = g₀ when both are F₀
       } else if (sparse) {
         values[b.terms[a].positions[c - a]] += v;
       } else {
-        dense(i, j) += v;
+        dense(std::min(i, j), std::max(i, j)) += v;
       }
     });
   }
@@ -580,8 +597,22 @@ void Solver::prepare_tau_elimination() {
   double norm2 = 0;
   for (auto& b : psd_) {
     b.work.setZero(b.n, b.n);
-    for (const Term& t : b.terms) add_term(t, t.var < m_ ? -v[t.var] : 1.0, b.work);
-    norm2 += (b.Rt * b.work * b.R).squaredNorm();
+    b.Qz.setZero(b.n, b.n);
+    Mat f0 = Mat::Zero(b.n, b.n);
+    for (const Term& t : b.terms) {
+      add_term(t, t.var < m_ ? -v[t.var] : 1.0, b.work);
+      add_term(t, t.var < m_ ? q_[t.var] : -1.0, b.Qz);  // Q = A*(q) − F₀
+      if (t.var == m_) add_term(t, 1.0, f0);
+    }
+    b.Qt.resize(b.n, b.n);
+    b.F0t.resize(b.n, b.n);
+    with_size(b.n, [&](auto size) {
+      constexpr int N = decltype(size)::value;
+      const auto R = view<N>(b.R);
+      norm2 += (R.transpose() * view<N>(b.work) * R).squaredNorm();
+      view<N>(b.Qt).noalias() = R.transpose() * view<N>(b.Qz) * R;
+      view<N>(b.F0t).noalias() = R.transpose() * view<N>(f0) * R;
+    });
   }
   for (int l = 0; l < lp_.n; ++l) {
     double nl = 0;
@@ -629,11 +660,7 @@ void Solver::direction(double eta, double rtau) {
     const double dtau = (rhs3 - f0y + cp) / pivot;
     return std::make_pair(Vec(p_ + q_ * dtau), dtau);
   };
-  auto [dx, dtau] = solve_tau(rhs_, -eta * rg_ + rtau / tau_, eta, true);
-  dx_ = dx;
-  dtau_ = dtau;
-  dkappa_ = fixed_tau_ ? 0.0 : (rtau - kappa_ * dtau_) / tau_;
-  build_direction(dx_, dtau_, eta, true);
+  first_direction(eta, rtau);
   // Iterative refinement against the equations themselves: E1 = A(dY) − c dτ + η rp and
   // E3 = ⟨F₀,dY⟩ − cᵀdx − dκ + η rg, evaluated on the direction that will be applied.
   // A correction is worth its cost only when the error is not small against what the step is
@@ -653,6 +680,64 @@ void Solver::direction(double eta, double rtau) {
     dkappa_ = fixed_tau_ ? 0.0 : (rtau - kappa_ * dtau_) / tau_;
     build_direction(dx_, dtau_, eta, true);
   }
+}
+
+// The direction for the right-hand side in rhs_, in as few block products as possible: with
+// P = A*(p) and Q = A*(q) − F₀ (formed once per iteration), dZ = η rd + P + dτ Q is linear in dτ,
+// so its scaled form needs one congruence, and ⟨F₀, dY_p⟩ = ⟨RᵀF₀R, G − η Rᵀrd R − RᵀPR⟩ is an
+// inner product in the scaled space (no cancellation, no second direction).
+void Solver::first_direction(double eta, double rtau) {
+  const auto ts = Clock::now();
+  p_ = rhs_;
+  schur_->solve(p_);
+  t_factor_ += seconds_since(ts);
+  double f0y = 0;
+  for (auto& b : psd_) {
+    b.dZ.setZero(b.n, b.n);
+    for (const Term& t : b.terms)
+      if (t.var < m_) add_term(t, p_[t.var], b.dZ);
+    b.dZt.resize(b.n, b.n);
+    with_size(b.n, [&](auto size) {
+      constexpr int N = decltype(size)::value;
+      const auto R = view<N>(b.R);
+      auto pt = view<N>(b.dZt);
+      pt.noalias() = R.transpose() * view<N>(b.dZ) * R;  // RᵀPR
+      if (!fixed_tau_)
+        f0y += (view<N>(b.F0t).array() * (view<N>(b.G) - eta * view<N>(b.rdt) - pt).array()).sum();
+    });
+  }
+  lp_.dz = eta * lp_.rd;
+  for (int l = 0; l < lp_.n; ++l)
+    for (auto [var, v] : lp_.rows[static_cast<std::size_t>(l)])
+      if (var < m_) lp_.dz[l] += v * p_[var];
+  if (!fixed_tau_) {
+    const Vec dy_p = lp_.r.cwiseProduct(lp_.g - lp_.r.cwiseProduct(lp_.dz));
+    for (int l = 0; l < lp_.n; ++l)
+      for (auto [var, v] : lp_.rows[static_cast<std::size_t>(l)])
+        if (var == m_) f0y += v * dy_p[l];
+  }
+  const double cp = m_ > 0 ? problem_.c.dot(p_) : 0.0;
+  dtau_ = fixed_tau_ ? 0.0 : (-eta * rg_ + rtau / tau_ - f0y + cp) / (den_ + kappa_ / tau_);
+  dx_ = p_ + q_ * dtau_;
+  dkappa_ = fixed_tau_ ? 0.0 : (rtau - kappa_ * dtau_) / tau_;
+  for (auto& b : psd_) {
+    b.dZ += eta * b.rd + dtau_ * b.Qz;
+    b.dYt.resize(b.n, b.n);
+    b.dY.resize(b.n, b.n);
+    with_size(b.n, [&](auto size) {
+      constexpr int N = decltype(size)::value;
+      const auto R = view<N>(b.R);
+      auto dzt = view<N>(b.dZt);
+      dzt += eta * view<N>(b.rdt) + dtau_ * view<N>(b.Qt);
+      view<N>(b.dYt) = view<N>(b.G) - dzt;
+      view<N>(b.dY).noalias() = R * view<N>(b.dYt) * R.transpose();
+    });
+  }
+  for (int l = 0; l < lp_.n; ++l)
+    for (auto [var, v] : lp_.rows[static_cast<std::size_t>(l)]) lp_.dz[l] += v * (var < m_ ? q_[var] * dtau_ : -dtau_);
+  lp_.dzt = lp_.r.cwiseProduct(lp_.dz);
+  lp_.dyt = lp_.g - lp_.dzt;
+  lp_.dy = lp_.r.cwiseProduct(lp_.dyt);
 }
 
 // dZ = η rd + A*(dx) − F₀ dτ;  dZ̃ = Rᵀ dZ R;  dỸ = G − dZ̃ (G omitted for corrections);
