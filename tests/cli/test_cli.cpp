@@ -207,6 +207,10 @@ TEST(Cli, SdpSolveJsonKeys) {
   for (const auto& e : j["dimacs"]) EXPECT_LE(std::fabs(e.get<double>()), 1e-7);
   EXPECT_GT(j["iterations"].get<int>(), 0);
   EXPECT_GE(j["seconds"].get<double>(), 0.0);
+  for (const char* key : {"message", "phase_seconds", "schur_complement", "variables", "blocks", "file"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["variables"], 1);
+  EXPECT_EQ(j["schur_complement"], "dense");
   CliRun text = run("sdp solve " + f.string() + " --tol 1e-6 --max-iter 50");
   EXPECT_EQ(text.code, 0) << text.err;
   EXPECT_NE(text.out.find("primal objective"), std::string::npos);

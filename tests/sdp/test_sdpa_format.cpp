@@ -137,6 +137,23 @@ INSTANTIATE_TEST_SUITE_P(
         Malformed{"asymmetric entry twice", "1\n1\n2\n1\n1 1 1 2 1.0\n1 1 2 1 1.5\n", 6, "mirror"}),
     testing::NameOf{});
 
+TEST(SdpaFormat, AcceptsSignedCountsGluedCommentsAndUnderflow) {
+  Problem p = parse_sdpa("+1=mDIM\n1=nBLOCK\n+2\n1e-400\n1 1 1 1 +2.5\n0 1 2 2 1e-320\n");
+  EXPECT_EQ(p.num_variables, 1);
+  EXPECT_EQ(p.c[0], 0.0);  // underflows to zero: a legal, tiny value, not an error
+  EXPECT_EQ(p.entries[0].value, 2.5);
+  EXPECT_GT(p.entries[1].value, 0.0);  // subnormal
+}
+
+TEST(SdpaFormat, HugeDeclaredCountsAreRejectedWithoutAllocating) {
+  try {
+    parse_sdpa("100000000\n1\n2\n1 2 3\n");
+    FAIL() << "accepted";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("ends early"), std::string::npos) << e.what();
+  }
+}
+
 TEST(SdpaFormat, MissingFileIsAFormatError) {
   EXPECT_THROW(read_sdpa("/nonexistent/trailercert.dat-s"), FormatError);
 }
@@ -155,6 +172,9 @@ TEST(SdpaFormat, ValidateNamesTheRule) {
   p.entries.clear();
   p.c = Eigen::VectorXd::Ones(2);
   EXPECT_NE(p.validate().find("c has 2 entries"), std::string::npos);
+  p.c = Eigen::VectorXd::Ones(1);
+  p.blocks.clear();
+  EXPECT_NE(p.validate().find("at least one block"), std::string::npos);
 }
 
 }  // namespace

@@ -176,6 +176,24 @@ TEST(SdpSolver, DuplicatedConstraintsNeedRegularization) {
   EXPECT_NEAR(r.solution.x[0] + r.solution.x[6], t.x[0], 1e-4);  // only the sum is determined
 }
 
+TEST(SdpSolver, SparseSchurComplementIsRegularizedToo) {
+  // The duplicated variable makes M singular; CHOLMOD's simplicial LDLᵀ would accept the
+  // resulting non-positive pivot, so the solver must notice and regularize.
+  Planted t = planted(5, {4, 2}, 3, 6);
+  Problem p = t.problem;
+  p.num_variables = 7;
+  p.c.conservativeResize(7);
+  p.c[6] = p.c[0];
+  for (const Entry& e : t.problem.entries)
+    if (e.matrix == 1) p.entries.push_back({7, e.block, e.row, e.col, e.value});
+  Settings sparse;
+  sparse.linear_solver = LinearSolver::sparse;
+  Result r = solve(p, sparse);
+  ASSERT_EQ(r.info.status, Status::solved) << r.info.FullReport();
+  EXPECT_TRUE(r.info.sparse_schur);
+  EXPECT_NEAR(r.info.primal_objective, t.optimum, 1e-7 * (1 + std::fabs(t.optimum)));
+}
+
 TEST(SdpSolver, OneByOneBlocksMatchTheLpBlock) {
   // min x1 + 2 x2  s.t.  x1 ≥ 1, x2 ≥ −1, x1 + x2 ≥ 2   (optimum 1 at x = (3, −1))
   auto build = [](bool as_lp) {
@@ -236,7 +254,10 @@ TEST(SdpSolver, LimitsEndWithTheirStatus) {
   Result r = solve(t.problem);
   EXPECT_GT(r.info.iterations, 2);
   EXPECT_GE(r.info.seconds, r.info.schur_seconds);
-  EXPECT_NE(r.info.FullReport().find("solved"), std::string::npos);
+  EXPECT_NE(r.info.FullReport().find("sdp: solved ("), std::string::npos) << r.info.FullReport();
+  s = {};
+  s.time_limit_seconds = 1e-9;
+  EXPECT_EQ(solve(t.problem, s).info.status, Status::time_limit);
 }
 
 TEST(SdpSolver, SettingsAreValidated) {
@@ -280,7 +301,14 @@ TEST(SdpSolver, DimacsErrorsOfThePlantedPairVanish) {
   Result r = solve(t.problem);
   ASSERT_EQ(r.info.status, Status::solved) << r.info.FullReport();
   auto e = dimacs_errors(t.problem, r.solution.x, r.solution.Z, r.solution.Y);
-  for (int i = 0; i < 6; ++i) EXPECT_EQ(e[i], r.info.dimacs[i]);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_EQ(e[i], r.info.dimacs[i]);  // Info reports exactly what the public function computes
+    EXPECT_LE(std::fabs(e[i]), 1e-7) << "error " << i + 1;
+  }
+  // Independent of the solver: the objective gap from the data, and mismatched sizes rejected.
+  const double f0y = inner_products(t.problem, r.solution.Y)[0];
+  EXPECT_NEAR(e[4], (t.problem.c.dot(r.solution.x) - f0y) / (1 + std::fabs(t.problem.c.dot(r.solution.x)) + std::fabs(f0y)), 1e-15);
+  EXPECT_THROW(dimacs_errors(t.problem, VectorXd::Zero(1), r.solution.Z, r.solution.Y), std::invalid_argument);
   // Perturbing x shows up in the LMI residual (error 3).
   VectorXd x = r.solution.x;
   x[0] += 1e-3;

@@ -134,7 +134,9 @@ def main():
       "(OPENBLAS_NUM_THREADS=1, OMP_NUM_THREADS=1; CSDP 6.2 and SDPA 7.3 from Debian with OpenBLAS from "
       f"libopenblas0). Time: best wall time of {args.repeat} runs of the whole process. Memory: peak resident "
       "set size. Full accuracy: all six DIMACS errors ≤ 1e-7 (CSDP's normalization with 1 + max-norm; for "
-      "SDPA, which prints no DIMACS errors, its phase pdOPT). Ratios: (ours + 0.01 s)/(peer + 0.01 s).")
+      "SDPA, which prints no DIMACS errors, its phase pdOPT). Ratios: (ours + 0.01 s)/(peer + 0.01 s). "
+      "Statuses are each solver's own words: CSDP calls SDPA's dual its primal, so it names infd1 "
+      "'primal infeasible' and infp1 'dual infeasible' (SDPA: pUNBD/dUNBD); all three agree.")
     w("")
     w("| problem | optimum | ours | max DIMACS | iter | time s | MiB | CSDP | CSDP max DIMACS | CSDP s | CSDP MiB | SDPA | SDPA s | ours/CSDP | ours/SDPA |")
     w("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")

@@ -3,11 +3,14 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <tuple>
+
+#include <unistd.h>
 
 #include "trailercert/sdp.hpp"
 
@@ -44,6 +47,7 @@ std::string Problem::validate() const {
            std::to_string(num_variables);
   for (int i = 0; i < num_variables; ++i)
     if (!std::isfinite(c[i])) return "c[" + std::to_string(i) + "] = " + shortest(c[i]) + " must be finite";
+  if (blocks.empty()) return "blocks is empty: an SDP needs at least one block";
   for (std::size_t k = 0; k < blocks.size(); ++k)
     if (blocks[k].dim <= 0)
       return "blocks[" + std::to_string(k) + "].dim = " + std::to_string(blocks[k].dim) + " must be >= 1";
@@ -134,13 +138,15 @@ class SdpaLexer {
 };
 
 long parse_integer(const SdpaLexer& lex, const Token& t, const char* what) {
+  std::string_view text = t.text;
+  if (!text.empty() && text[0] == '+') text.remove_prefix(1);
   long v = 0;
-  auto [p, ec] = std::from_chars(t.text.data(), t.text.data() + t.text.size(), v);
-  if (ec != std::errc() || p != t.text.data() + t.text.size()) {
+  auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || p != text.data() + text.size()) {
     // SDPA writers sometimes print integers as "3.0": accept an integral real.
     double d = 0;
-    auto [q, ec2] = std::from_chars(t.text.data(), t.text.data() + t.text.size(), d);
-    if (ec2 != std::errc() || q != t.text.data() + t.text.size() || d != std::floor(d) || std::fabs(d) > 1e9)
+    auto [q, ec2] = std::from_chars(text.data(), text.data() + text.size(), d);
+    if (ec2 != std::errc() || q != text.data() + text.size() || d != std::floor(d) || std::fabs(d) > 1e9)
       lex.fail(t.line, std::string(what) + " '" + std::string(t.text) + "' is not an integer");
     v = static_cast<long>(d);
   }
@@ -155,8 +161,13 @@ double parse_real(const SdpaLexer& lex, const Token& t, const char* what) {
   if (!s.empty() && s[0] == '+') ++b;
   double v = 0;
   auto [p, ec] = std::from_chars(b, s.data() + s.size(), v);
-  if (ec == std::errc::result_out_of_range || (ec == std::errc() && !std::isfinite(v)))
+  if (ec == std::errc::result_out_of_range) {
+    // Out of range is an overflow (rejected) or an underflow to (sub)normal zero (accepted).
+    const double approx = std::strtod(b, nullptr);
+    if (std::isfinite(approx) && std::fabs(approx) < 1.0) return approx;
     lex.fail(t.line, std::string(what) + " '" + s + "' is not a finite double");
+  }
+  if (ec == std::errc() && !std::isfinite(v)) lex.fail(t.line, std::string(what) + " '" + s + "' is not a finite double");
   if (ec != std::errc() || p != s.data() + s.size())
     lex.fail(t.line, std::string(what) + " '" + s + "' is not a number");
   if (!std::isfinite(v)) lex.fail(t.line, std::string(what) + " '" + s + "' is not finite");
@@ -173,10 +184,15 @@ Problem parse_sdpa(const std::string& text, const std::string& source_name) {
   // m and the number of blocks: the first number on each of their lines (SDPA allows a
   // trailing comment such as "= mDIM").
   if (!lex.next_line(line, true)) lex.fail(lex.line(), "truncated: the number of variables m is missing");
-  const long m = parse_integer(lex, line[0], "the number of variables m");
+  auto before_comment = [](Token t) {  // "2=mDIM": the count ends where the comment begins
+    const auto eq = t.text.find('=');
+    if (eq != std::string_view::npos && eq > 0) t.text = t.text.substr(0, eq);
+    return t;
+  };
+  const long m = parse_integer(lex, before_comment(line[0]), "the number of variables m");
   if (m < 0 || m > 100000000) lex.fail(line[0].line, "m = " + std::to_string(m) + " must be in [0, 1e8]");
   if (!lex.next_line(line, true)) lex.fail(lex.line(), "truncated: the number of blocks is missing");
-  const long nblocks = parse_integer(lex, line[0], "the number of blocks");
+  const long nblocks = parse_integer(lex, before_comment(line[0]), "the number of blocks");
   if (nblocks < 1 || nblocks > 100000000)
     lex.fail(line[0].line, "the number of blocks " + std::to_string(nblocks) + " must be in [1, 1e8]");
 
@@ -201,8 +217,11 @@ Problem parse_sdpa(const std::string& text, const std::string& source_name) {
   }
   if (pending_pos < pending.size())
     lex.fail(pending[pending_pos].line, "more block sizes than the " + std::to_string(nblocks) + " declared");
-  problem.c.resize(m);
-  for (long i = 0; i < m; ++i) problem.c[i] = parse_real(lex, next_number_token("the objective vector c ends early"), "c entry");
+  // Read before allocating: a three-line file must not make the reader allocate for m = 1e8.
+  std::vector<double> c;
+  c.reserve(static_cast<std::size_t>(std::min<long>(m, 1 << 20)));
+  for (long i = 0; i < m; ++i) c.push_back(parse_real(lex, next_number_token("the objective vector c ends early"), "c entry"));
+  problem.c = Eigen::Map<const Eigen::VectorXd>(c.data(), static_cast<Eigen::Index>(c.size()));
   if (pending_pos < pending.size())
     lex.fail(pending[pending_pos].line, "the objective vector c has more than m = " + std::to_string(m) + " entries");
 
@@ -275,13 +294,18 @@ void write_sdpa(const Problem& problem, const std::string& path) {
   const std::string text = format_sdpa(problem);
   const std::filesystem::path target(path);
   std::filesystem::path temp = target;
-  temp += ".tmp";
+  temp += ".tmp." + std::to_string(::getpid());  // unique per process; renamed into place
   {
     std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + temp.string());
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write " + temp.string());
+    if (out) {
+      out << text;
+      out.flush();
+    }
+    if (!out) {
+      std::error_code ignored;
+      std::filesystem::remove(temp, ignored);
+      throw std::runtime_error("cannot write " + temp.string());
+    }
   }
   std::filesystem::rename(temp, target);
 }

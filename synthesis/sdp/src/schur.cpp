@@ -110,10 +110,24 @@ bool SchurSystem::factor() {
         }
       for (int j = 0; j < m_; ++j) x[colptr_[j + 1] - 1] += delta;
       cholmod_factorize(cholmod_->matrix, cholmod_->factor, &cholmod_->common);
-      if (cholmod_->common.status == CHOLMOD_OK && cholmod_->factor->minor == static_cast<std::size_t>(m_)) return true;
+      if (cholmod_->common.status == CHOLMOD_OK && cholmod_->factor->minor == static_cast<std::size_t>(m_) &&
+          positive_pivots())
+        return true;
     }
   }
   return false;
+}
+
+// A simplicial LDLᵀ factorization (CHOLMOD's choice for very sparse factors) accepts negative
+// pivots without complaint; M must be positive definite, so D is checked here.
+bool SchurSystem::positive_pivots() const {
+  const cholmod_factor* f = cholmod_->factor;
+  if (f->is_super || f->is_ll) return true;  // LLᵀ: a non-positive pivot already set `minor`
+  const auto* p = static_cast<const int*>(f->p);
+  const auto* x = static_cast<const double*>(f->x);
+  for (int j = 0; j < m_; ++j)
+    if (!(x[p[j]] > 0.0)) return false;  // the diagonal is stored first in each column
+  return true;
 }
 
 void SchurSystem::multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {

@@ -38,6 +38,7 @@ class SchurSystem {
  private:
   void multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const;  // y = M x (unregularized)
   void solve_once(Eigen::VectorXd& b) const;
+  bool positive_pivots() const;
 
   int m_;
   bool sparse_;

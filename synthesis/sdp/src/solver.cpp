@@ -11,6 +11,7 @@
 #include <limits>
 #include <ostream>
 #include <sstream>
+#include <tuple>
 #include <type_traits>
 
 #include "schur.hpp"
@@ -93,7 +94,7 @@ struct Term {
 
 struct PsdBlock {
   int n = 0;
-  std::vector<Term> terms;  // ascending var; F₀ (var m) last when present
+  std::vector<Term> terms;  // densest first (see setup); F₀ is the term with var == m
   Mat Y, Z, Ly, Lz, R, Rt, W, rd, rdt, F0t, Qz, Qt, dYt, dZt, dY, dZ, G, Yp, Zp, work, corr;
   Mat saved_dY, saved_dZ;  // a direction kept while another is tried
   Vec lambda;
@@ -253,24 +254,34 @@ void Solver::setup() {
   lp_.rows.assign(static_cast<std::size_t>(lp_total), {});
 
   // Terms per PSD block; the SDPA matrix number i ≥ 1 is variable i−1, and F₀ is variable m.
+  // Entries grouped by (block, variable) with one sort: memory and time stay proportional to
+  // the number of nonzeros, however many blocks and variables there are.
   std::vector<std::vector<Term>> by_var(psd_.size());
-  std::vector<std::vector<int>> slot(psd_.size());  // var -> index in by_var, or -1
-  for (std::size_t k = 0; k < psd_.size(); ++k) slot[k].assign(static_cast<std::size_t>(m_) + 1, -1);
-  for (const Entry& e : problem_.entries) {
-    const int var = e.matrix == 0 ? m_ : e.matrix - 1;
-    const int bi = block_index_[static_cast<std::size_t>(e.block)];
+  std::vector<std::size_t> order;
+  order.reserve(problem_.entries.size());
+  auto var_of = [&](const Entry& e) { return e.matrix == 0 ? m_ : e.matrix - 1; };
+  for (std::size_t i = 0; i < problem_.entries.size(); ++i) {
+    const Entry& e = problem_.entries[i];
     if (e.value == 0.0) continue;
+    const int bi = block_index_[static_cast<std::size_t>(e.block)];
     if (bi < 0) {
-      lp_.rows[static_cast<std::size_t>(lp_offset[static_cast<std::size_t>(e.block)] + e.row)].emplace_back(var, e.value);
+      lp_.rows[static_cast<std::size_t>(lp_offset[static_cast<std::size_t>(e.block)] + e.row)].emplace_back(var_of(e), e.value);
       continue;
     }
-    auto& sl = slot[static_cast<std::size_t>(bi)][static_cast<std::size_t>(var)];
-    if (sl < 0) {
-      sl = static_cast<int>(by_var[static_cast<std::size_t>(bi)].size());
-      by_var[static_cast<std::size_t>(bi)].push_back(Term{});
-      by_var[static_cast<std::size_t>(bi)].back().var = var;
+    order.push_back(i);
+  }
+  std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) {
+    const Entry &a = problem_.entries[i], &c = problem_.entries[j];
+    return std::make_tuple(a.block, var_of(a), a.col, a.row) < std::make_tuple(c.block, var_of(c), c.col, c.row);
+  });
+  for (std::size_t i : order) {
+    const Entry& e = problem_.entries[i];
+    auto& terms = by_var[static_cast<std::size_t>(block_index_[static_cast<std::size_t>(e.block)])];
+    if (terms.empty() || terms.back().var != var_of(e)) {
+      terms.push_back(Term{});
+      terms.back().var = var_of(e);
     }
-    Term& t = by_var[static_cast<std::size_t>(bi)][static_cast<std::size_t>(sl)];
+    Term& t = terms.back();
     t.row.push_back(e.row), t.col.push_back(e.col), t.value.push_back(e.value);
     if (e.row != e.col) t.row.push_back(e.col), t.col.push_back(e.row), t.value.push_back(e.value);
   }
@@ -348,38 +359,60 @@ void Solver::setup() {
 //   ξ = max(10, √n, n·maxᵢ (1+|cᵢ|)/(1+‖Fᵢ‖)),  η = max(10, √n, maxᵢ₌₀..ₘ ‖Fᵢ‖)  (norms on the block),
 // and τ = 1, κ = the mean of ξη so that the start is well centred.
 void Solver::initial_point() {
-  auto start = [&](double n, const std::vector<double>& norms) {  // norms[var], var = m is F₀
+  // Variables sorted by |cᵢ|, largest first: the largest |cᵢ| among those absent from a block
+  // (‖Fᵢ‖ = 0 there) is found without touching all m of them.
+  std::vector<int> by_cost(static_cast<std::size_t>(m_));
+  for (int i = 0; i < m_; ++i) by_cost[static_cast<std::size_t>(i)] = i;
+  std::sort(by_cost.begin(), by_cost.end(), [&](int i, int j) {
+    return std::fabs(problem_.c[i]) != std::fabs(problem_.c[j]) ? std::fabs(problem_.c[i]) > std::fabs(problem_.c[j]) : i < j;
+  });
+  // norms: (var, ‖Fᵢ‖ on the block) for the variables present, sorted by var; var m is F₀.
+  auto start = [&](double n, const std::vector<std::pair<int, double>>& norms) {
     double xi = std::max(10.0, std::sqrt(n)), eta = xi;
-    for (int i = 0; i <= m_; ++i) {
-      const double f = norms[static_cast<std::size_t>(i)];
-      if (i < m_) xi = std::max(xi, n * (1 + std::fabs(problem_.c[i])) / (1 + f));
+    for (auto [var, f] : norms) {
+      if (var < m_) xi = std::max(xi, n * (1 + std::fabs(problem_.c[var])) / (1 + f));
       eta = std::max(eta, f);
+    }
+    for (int var : by_cost) {
+      auto it = std::lower_bound(norms.begin(), norms.end(), std::make_pair(var, -1.0));
+      if (it == norms.end() || it->first != var) {
+        xi = std::max(xi, n * (1 + std::fabs(problem_.c[var])));
+        break;
+      }
     }
     return std::make_pair(xi, eta);
   };
   double sum = 0;
   int count = 0;
-  std::vector<double> norms(static_cast<std::size_t>(m_) + 1);
+  std::vector<std::pair<int, double>> norms;
   for (auto& b : psd_) {
-    std::fill(norms.begin(), norms.end(), 0.0);
+    norms.clear();
     for (const Term& t : b.terms) {
       double s2 = 0;
       for (double v : t.value) s2 += v * v;
-      norms[static_cast<std::size_t>(t.var)] = std::sqrt(s2);
+      norms.emplace_back(t.var, std::sqrt(s2));
     }
+    std::sort(norms.begin(), norms.end());
     auto [xi, eta] = start(b.n, norms);
     b.Y = xi * Mat::Identity(b.n, b.n);
     b.Z = eta * Mat::Identity(b.n, b.n);
     b.Ly = std::sqrt(xi) * Mat::Identity(b.n, b.n);
     b.Lz = std::sqrt(eta) * Mat::Identity(b.n, b.n);
+    b.lambda = Vec::Constant(b.n, std::sqrt(xi * eta));  // the start is perfectly centred
     sum += xi * eta;
     ++count;
   }
   if (lp_.n > 0) {
-    std::fill(norms.begin(), norms.end(), 0.0);
+    std::vector<std::pair<int, double>> squares;  // (var, Fᵢ(l,l)²) over all LP rows
     for (const auto& row : lp_.rows)
-      for (auto [var, v] : row) norms[static_cast<std::size_t>(var)] += v * v;
-    for (double& v : norms) v = std::sqrt(v);
+      for (auto [var, v] : row) squares.emplace_back(var, v * v);
+    std::sort(squares.begin(), squares.end());
+    norms.clear();
+    for (auto [var, v2] : squares) {
+      if (norms.empty() || norms.back().first != var) norms.emplace_back(var, 0.0);
+      norms.back().second += v2;
+    }
+    for (auto& nv : norms) nv.second = std::sqrt(nv.second);
     auto [xi, eta] = start(lp_.n, norms);
     lp_.y = Vec::Constant(lp_.n, xi);
     lp_.z = Vec::Constant(lp_.n, eta);
@@ -464,7 +497,6 @@ void Solver::scaling() {
     b.R.resize(b.n, b.n);
     b.Rt.resize(b.n, b.n);
     b.W.resize(b.n, b.n);
-    b.lambda.resize(b.n);
     with_size(b.n, [&](auto size) {
       constexpr int N = decltype(size)::value;
       using M = std::conditional_t<N == Eigen::Dynamic, Mat, Fixed<N>>;
@@ -911,7 +943,8 @@ void Solver::fill_result(Result& r, Status status, const std::string& message) {
   // A best iterate that meets the tolerance after all (e.g. at the iteration limit) is solved.
   double worst = 0;
   for (double e : info.dimacs) worst = std::max(worst, std::fabs(e));
-  if (status == Status::solved && worst > settings_.tolerance) status = Status::solved_inaccurate;
+  if (status == Status::solved && worst > settings_.tolerance)
+    status = worst <= settings_.inaccurate_tolerance ? Status::solved_inaccurate : Status::numerical_error;
   if ((status == Status::numerical_error || status == Status::max_iterations || status == Status::time_limit ||
        status == Status::solved_inaccurate)) {
     if (worst <= settings_.tolerance) status = Status::solved;
@@ -935,6 +968,7 @@ Result Solver::run() {
   int stalls = 0;
   double previous_err = std::numeric_limits<double>::infinity();
   double previous_tau = 0;
+  double best_cert = std::numeric_limits<double>::infinity();
   if (log_ && settings_.verbosity > 0)
     *log_ << " it      primal obj        dual obj   p.infeas  d.infeas       gap        mu       tau     kappa   step\n";
   double last_alpha = 0;
@@ -972,7 +1006,11 @@ Result Solver::run() {
       break;
     }
     // Stop when the errors have not improved for several iterations.
-    if (err < 0.9 * previous_err) stalls = 0;
+    // (An infeasible problem's normalized errors grow as τ → 0; its certificates improve.)
+    const double cert = std::min(cert_primal_, cert_dual_);
+    const bool cert_progress = cert < 0.9 * best_cert;
+    best_cert = std::min(best_cert, cert);
+    if (err < 0.9 * previous_err || cert_progress) stalls = 0;
     else if (++stalls >= 8) {
       status = Status::numerical_error;
       message = "no progress in 8 iterations";
@@ -1010,6 +1048,7 @@ Result Solver::run() {
       break;
     }
     const auto t2 = Clock::now();
+    const double factor_before = t_factor_;
     // Predictor (affine scaling): G = −Λ, rτ = −τκ, η = 1.
     for (auto& b : psd_) b.G = -b.lambda.asDiagonal().toDenseMatrix();
     lp_.g = -lp_.lambda;
@@ -1057,7 +1096,7 @@ Result Solver::run() {
         moved = true;
         break;
       }
-    t_step_ += seconds_since(t2);
+    t_step_ += seconds_since(t2) - (t_factor_ - factor_before);  // solves count as factor time
     last_alpha = moved ? alpha : 0.0;
     if (!moved) {
       status = Status::numerical_error;
@@ -1077,6 +1116,15 @@ std::array<double, 6> dimacs_errors(const Problem& problem, const Vec& x, const 
                                     const std::vector<Mat>& Y) {
   const int m = problem.num_variables;
   const std::size_t nb = problem.blocks.size();
+  if (std::string why = problem.validate(); !why.empty()) throw std::invalid_argument("dimacs_errors: " + why);
+  if (x.size() != m || Z.size() != nb || Y.size() != nb)
+    throw std::invalid_argument("dimacs_errors: x must have num_variables entries, Z and Y one matrix per block");
+  for (std::size_t k = 0; k < nb; ++k) {
+    const Eigen::Index n = problem.blocks[k].dim;
+    if (Z[k].rows() != n || Z[k].cols() != n || Y[k].rows() != n || Y[k].cols() != n)
+      throw std::invalid_argument("dimacs_errors: block " + std::to_string(k) + " must be " + std::to_string(n) +
+                                  "x" + std::to_string(n));
+  }
   const double c_norm = m > 0 ? problem.c.lpNorm<Eigen::Infinity>() : 0.0;
   double f0_norm = 0;
   Vec ay = -problem.c;

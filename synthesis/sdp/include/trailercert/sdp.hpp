@@ -124,7 +124,7 @@ std::string to_string(Status status);  // "solved", "solved-inaccurate", "primal
 
 struct Solution {
   Eigen::VectorXd x;               // primal variables
-  std::vector<Eigen::MatrixXd> Z;  // primal slack Σ xᵢFᵢ − F₀ per block (LP blocks: diagonal)
+  std::vector<Eigen::MatrixXd> Z;  // primal slack per block (LP: diagonal); Σ xᵢFᵢ − F₀ up to DIMACS error 3
   std::vector<Eigen::MatrixXd> Y;  // dual matrix per block (LP blocks: diagonal)
   // Set with primal_infeasible: Y ⪰ 0, ⟨F₀,Y⟩ = 1, ‖(⟨Fᵢ,Y⟩)ᵢ‖ ≤ residual.
   std::vector<Eigen::MatrixXd> primal_infeasibility_certificate;
