@@ -81,6 +81,17 @@ Planted planted(unsigned seed, const std::vector<int>& psd_sizes, int lp_size, i
   return out;
 }
 
+// A new last variable repeats variable 1 (same Fᵢ, same cost): the Schur complement is singular.
+Problem with_duplicated_first_variable(const Problem& original) {
+  Problem p = original;
+  const int m = ++p.num_variables;
+  p.c.conservativeResize(m);
+  p.c[m - 1] = p.c[0];
+  for (const Entry& e : original.entries)
+    if (e.matrix == 1) p.entries.push_back({m, e.block, e.row, e.col, e.value});
+  return p;
+}
+
 TEST(SdpSolver, PlantedOptimaAreFound) {
   for (unsigned seed = 1; seed <= 6; ++seed) {
     Planted t = planted(seed, {4, 3, 6}, 5, 12);
@@ -163,14 +174,7 @@ TEST(SdpSolver, ZeroObjectiveIsAFeasibilityProblem) {
 
 TEST(SdpSolver, DuplicatedConstraintsNeedRegularization) {
   Planted t = planted(5, {4, 2}, 3, 6);
-  Problem p = t.problem;
-  // Variable 7 repeats variable 1 (same Fᵢ, same cost): the Schur complement is singular.
-  p.num_variables = 7;
-  p.c.conservativeResize(7);
-  p.c[6] = p.c[0];
-  for (const Entry& e : t.problem.entries)
-    if (e.matrix == 1) p.entries.push_back({7, e.block, e.row, e.col, e.value});
-  Result r = solve(p);
+  Result r = solve(with_duplicated_first_variable(t.problem));
   ASSERT_EQ(r.info.status, Status::solved) << r.info.FullReport();
   EXPECT_NEAR(r.info.primal_objective, t.optimum, 1e-7 * (1 + std::fabs(t.optimum)));
   EXPECT_NEAR(r.solution.x[0] + r.solution.x[6], t.x[0], 1e-4);  // only the sum is determined
@@ -180,15 +184,9 @@ TEST(SdpSolver, SparseSchurComplementIsRegularizedToo) {
   // The duplicated variable makes M singular; CHOLMOD's simplicial LDLᵀ would accept the
   // resulting non-positive pivot, so the solver must notice and regularize.
   Planted t = planted(5, {4, 2}, 3, 6);
-  Problem p = t.problem;
-  p.num_variables = 7;
-  p.c.conservativeResize(7);
-  p.c[6] = p.c[0];
-  for (const Entry& e : t.problem.entries)
-    if (e.matrix == 1) p.entries.push_back({7, e.block, e.row, e.col, e.value});
   Settings sparse;
   sparse.linear_solver = LinearSolver::sparse;
-  Result r = solve(p, sparse);
+  Result r = solve(with_duplicated_first_variable(t.problem), sparse);
   ASSERT_EQ(r.info.status, Status::solved) << r.info.FullReport();
   EXPECT_TRUE(r.info.sparse_schur);
   EXPECT_NEAR(r.info.primal_objective, t.optimum, 1e-7 * (1 + std::fabs(t.optimum)));
