@@ -133,17 +133,21 @@ auto view(const Mat& M) {
   if constexpr (N == Eigen::Dynamic) return Eigen::Map<const Mat>(M.data(), M.rows(), M.cols());
   else return Eigen::Map<const Fixed<N>>(M.data());
 }
+// Debug builds (the sanitizer run) instantiate sizes 1 and 2 only — their special cases — so
+// that the unoptimized, instrumented object stays small; Release instantiates all eight.
 template <class F>
 decltype(auto) with_size(Eigen::Index n, F&& f) {
   switch (n) {
     case 1: return f(std::integral_constant<int, 1>{});
     case 2: return f(std::integral_constant<int, 2>{});
+#ifdef NDEBUG
     case 3: return f(std::integral_constant<int, 3>{});
     case 4: return f(std::integral_constant<int, 4>{});
     case 5: return f(std::integral_constant<int, 5>{});
     case 6: return f(std::integral_constant<int, 6>{});
     case 7: return f(std::integral_constant<int, 7>{});
     case 8: return f(std::integral_constant<int, 8>{});
+#endif
     default: return f(std::integral_constant<int, Eigen::Dynamic>{});
   }
 }
