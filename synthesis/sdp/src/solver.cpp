@@ -197,6 +197,7 @@ class Solver {
   void prepare_tau_elimination();
   void build_direction(const Vec& dx, double dtau, double eta, bool with_g);
   void first_direction(double eta, double rtau);
+  void finish_direction(bool with_g);
   void direction_products(Vec& ay, double& f0y) const;
   double max_step() const;
   bool take_step(double alpha);
@@ -758,50 +759,49 @@ void Solver::first_direction(double eta, double rtau) {
   dkappa_ = fixed_tau_ ? 0.0 : (rtau - kappa_ * dtau_) / tau_;
   for (auto& b : psd_) {
     b.dZ += eta * b.rd + dtau_ * b.Qz;
+    b.dZt += eta * b.rdt + dtau_ * b.Qt;
+  }
+  for (int l = 0; l < lp_.n; ++l)
+    for (auto [var, v] : lp_.rows[static_cast<std::size_t>(l)]) lp_.dz[l] += v * (var < m_ ? q_[var] * dtau_ : -dtau_);
+  finish_direction(true);
+}
+
+// From dZ̃ (and dz for the LP block): dỸ = G − dZ̃ (G omitted for corrections), dY = R dỸ Rᵀ.
+// The complementarity equation holds by construction.
+void Solver::finish_direction(bool with_g) {
+  for (auto& b : psd_) {
     b.dYt.resize(b.n, b.n);
     b.dY.resize(b.n, b.n);
     with_size(b.n, [&](auto size) {
       constexpr int N = decltype(size)::value;
       const auto R = view<N>(b.R);
-      auto dzt = view<N>(b.dZt);
-      dzt += eta * view<N>(b.rdt) + dtau_ * view<N>(b.Qt);
-      view<N>(b.dYt) = view<N>(b.G) - dzt;
-      view<N>(b.dY).noalias() = R * view<N>(b.dYt) * R.transpose();
+      auto dyt = view<N>(b.dYt);
+      if (with_g) dyt = view<N>(b.G) - view<N>(b.dZt);
+      else dyt = -view<N>(b.dZt);
+      view<N>(b.dY).noalias() = R * dyt * R.transpose();
     });
   }
-  for (int l = 0; l < lp_.n; ++l)
-    for (auto [var, v] : lp_.rows[static_cast<std::size_t>(l)]) lp_.dz[l] += v * (var < m_ ? q_[var] * dtau_ : -dtau_);
   lp_.dzt = lp_.r.cwiseProduct(lp_.dz);
-  lp_.dyt = lp_.g - lp_.dzt;
+  lp_.dyt = with_g ? Vec(lp_.g - lp_.dzt) : Vec(-lp_.dzt);
   lp_.dy = lp_.r.cwiseProduct(lp_.dyt);
 }
 
-// dZ = η rd + A*(dx) − F₀ dτ;  dZ̃ = Rᵀ dZ R;  dỸ = G − dZ̃ (G omitted for corrections);
-// dY = R dỸ Rᵀ.  The complementarity equation holds by construction.
+// dZ = η rd + A*(dx) − F₀ dτ and dZ̃ = Rᵀ dZ R, then finish_direction.
 void Solver::build_direction(const Vec& dx, double dtau, double eta, bool with_g) {
   for (auto& b : psd_) {
     b.dZ = eta * b.rd;
     for (const Term& t : b.terms) add_term(t, t.var < m_ ? dx[t.var] : -dtau, b.dZ);
     b.dZt.resize(b.n, b.n);
-    b.dYt.resize(b.n, b.n);
-    b.dY.resize(b.n, b.n);
     with_size(b.n, [&](auto size) {
       constexpr int N = decltype(size)::value;
       const auto R = view<N>(b.R);
-      auto dzt = view<N>(b.dZt);
-      auto dyt = view<N>(b.dYt);
-      dzt.noalias() = R.transpose() * view<N>(b.dZ) * R;
-      if (with_g) dyt = view<N>(b.G) - dzt;
-      else dyt = -dzt;
-      view<N>(b.dY).noalias() = R * dyt * R.transpose();
+      view<N>(b.dZt).noalias() = R.transpose() * view<N>(b.dZ) * R;
     });
   }
   lp_.dz = eta * lp_.rd;
   for (int l = 0; l < lp_.n; ++l)
     for (auto [var, v] : lp_.rows[static_cast<std::size_t>(l)]) lp_.dz[l] += v * (var < m_ ? dx[var] : -dtau);
-  lp_.dzt = lp_.r.cwiseProduct(lp_.dz);
-  lp_.dyt = with_g ? Vec(lp_.g - lp_.dzt) : Vec(-lp_.dzt);
-  lp_.dy = lp_.r.cwiseProduct(lp_.dyt);
+  finish_direction(with_g);
 }
 
 // A(dY) and ⟨F₀, dY⟩ of the current direction.
