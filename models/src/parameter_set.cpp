@@ -1,0 +1,88 @@
+#include "trailercert/models/parameter_set.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "trailercert/models/equilibrium.hpp"
+#include "trailercert/models/input_error.hpp"
+
+namespace trailercert {
+namespace {
+
+std::string number_text(double v) {
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  return os.str();
+}
+
+std::string joint_name(std::size_t num_trailers, std::size_t slot) {
+  return "beta" + std::to_string(num_trailers + 1 - slot);
+}
+
+}  // namespace
+
+std::vector<double> ParameterSet::lower() const {
+  std::vector<double> lo{-max_curvature};
+  for (double b : joint_band) lo.push_back(-b);
+  for (double s : slope_bound) lo.push_back(-s);
+  return lo;
+}
+
+std::vector<double> ParameterSet::upper() const {
+  std::vector<double> hi{max_curvature};
+  for (double b : joint_band) hi.push_back(b);
+  for (double s : slope_bound) hi.push_back(s);
+  return hi;
+}
+
+std::vector<std::string> ParameterSet::names() const {
+  std::vector<std::string> names{"kappa_r"};
+  const std::size_t n = joint_band.size();
+  for (std::size_t k = 0; k < n; ++k) names.push_back("delta_" + joint_name(n, k));
+  for (std::size_t k = 0; k < slope_bound.size(); ++k) names.push_back("sigma_" + joint_name(n, k));
+  return names;
+}
+
+void validate_parameter_set(const VehicleGeometry& vehicle, const ParameterSet& set,
+                            const std::string& source) {
+  const std::size_t n = vehicle.num_trailers();
+  if (set.direction != 1 && set.direction != -1) {
+    throw InputError(source, "direction", std::to_string(set.direction), "must be forward (+1) or backward (-1)");
+  }
+  const double limit = equilibrium_curvature_limit(vehicle);
+  if (!std::isfinite(set.max_curvature) || set.max_curvature < 0.0 || !(set.max_curvature < limit)) {
+    throw InputError(source, "max_curvature", number_text(set.max_curvature),
+                     "must be finite, >= 0 and below the vehicle's equilibrium curvature limit " +
+                         number_text(limit) + " 1/m");
+  }
+  if (set.joint_band.size() != n) {
+    throw InputError(source, "joint_band", std::to_string(set.joint_band.size()) + " entries",
+                     "needs one band per joint (" + std::to_string(n) + ")");
+  }
+  if (set.slope_bound.size() != n) {
+    throw InputError(source, "slope_bound", std::to_string(set.slope_bound.size()) + " entries",
+                     "needs one bound per joint (" + std::to_string(n) + ")");
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    const double b = set.joint_band[k], s = set.slope_bound[k];
+    if (!std::isfinite(b) || b < 0.0 || b >= std::numbers::pi / 2) {
+      throw InputError(source, "joint_band[" + std::to_string(k) + "]", number_text(b),
+                       "must be finite, >= 0 and below pi/2 rad");
+    }
+    if (!std::isfinite(s) || s < 0.0) {
+      throw InputError(source, "slope_bound[" + std::to_string(k) + "]", number_text(s),
+                       "must be finite and >= 0 rad/m");
+    }
+  }
+}
+
+std::string jacobian_entry_name(std::size_t num_states, std::size_t e) {
+  if (e < num_states * num_states) {
+    return "A[" + std::to_string(e / num_states) + "][" + std::to_string(e % num_states) + "]";
+  }
+  return "B[" + std::to_string(e - num_states * num_states) + "][0]";
+}
+
+}  // namespace trailercert
