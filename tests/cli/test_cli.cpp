@@ -238,3 +238,36 @@ TEST(Cli, SdpSolveMalformedFileExitsTwoWithLine) {
   EXPECT_NE(tol.err.find("--tol"), std::string::npos) << tol.err;
   EXPECT_EQ(run("sdp solve " + good.string() + " --max-iter 0").code, 2);
 }
+
+namespace {
+
+TEST(CliCertify, CertifiesTheDefaultTruckAndWritesBothFiles) {
+  const fs::path out = scratch() / "certify-ok";
+  const CliRun r = run("certify " + kTruck + " --monte-carlo 2 --json --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["certified"].get<bool>());
+  EXPECT_FALSE(j["checked"].get<bool>());
+  EXPECT_TRUE(fs::exists(out / "certificate.json"));
+  const std::string html = slurp(out / "report.html");
+  EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0U);
+  EXPECT_NE(html.find("<svg"), std::string::npos);
+  EXPECT_NE(r.err.find("interval proof"), std::string::npos);  // the timing split
+}
+
+TEST(CliCertify, NotCertifiedExitsOneAndWritesNothing) {
+  const fs::path out = scratch() / "certify-no";
+  const CliRun r = run("certify " + kTruck + " --decay-rate 2 --no-simulate --out " + out.string());
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("not certified"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out / "certificate.json"));
+}
+
+TEST(CliCertify, BadInputExitsTwo) {
+  EXPECT_EQ(run("certify " + kTruck + " --direction sideways").code, 2);
+  const CliRun r = run("certify " + kTruck + " --max-curvature 0.5 --no-simulate");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("max_curvature"), std::string::npos) << r.err;
+}
+
+}  // namespace

@@ -43,4 +43,7 @@ void add_model_commands(CLI::App& app, int& exit_code);
 // Registers `trailercert sdp solve`.
 void add_sdp_commands(CLI::App& app, int& exit_code);
 
+// Registers `trailercert certify`.
+void add_certify_commands(CLI::App& app, int& exit_code);
+
 }  // namespace trailercert::cli

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   int exit_code = cli::kOk;
   cli::add_model_commands(app, exit_code);
   cli::add_sdp_commands(app, exit_code);
+  cli::add_certify_commands(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

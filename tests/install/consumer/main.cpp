@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include <trailercert/models.hpp>
+#include <trailercert/certify.hpp>
 #include <trailercert/sdp.hpp>
 
 int main() {
@@ -20,5 +21,10 @@ int main() {
   const auto r = trailercert::sdp::solve(p);
   std::printf("sdp: %s, objective %.9f\n", trailercert::sdp::to_string(r.info.status).c_str(), r.info.primal_objective);
   const bool sdp_ok = r.info.status == trailercert::sdp::Status::solved && std::abs(r.info.primal_objective - 2.0) < 1e-7;
-  return std::abs(limit - expected) < 1e-12 && sdp_ok ? 0 : 1;
+  // The certify pipeline (LDI, LQ, LMI) from the installed package, on the bicycle.
+  trailercert::CertifyOptions options;
+  options.simulate = false;
+  const trailercert::CertifyResult c = trailercert::certify(trailercert::load_vehicle(VEHICLES_DIR "/bicycle.yaml"), options);
+  std::printf("certify bicycle: %s\n", c.certified ? "certified" : c.reason.c_str());
+  return std::abs(limit - expected) < 1e-12 && sdp_ok && c.certified ? 0 : 1;
 }

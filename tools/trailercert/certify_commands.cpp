@@ -1,0 +1,102 @@
+// `trailercert certify VEHICLE.yaml`: prove the LDI, synthesize K and P, simulate, write
+// DIR/certificate.json and DIR/report.html.  Exit 0 certified, 1 not certified (no certificate
+// is written), 2 bad input.
+#include <filesystem>
+#include <iostream>
+
+#include "cli.hpp"
+#include "trailercert/certify.hpp"
+#include "trailercert/models.hpp"
+#include "trailercert/report.hpp"
+
+#ifndef TRAILERCERT_VERSION
+#define TRAILERCERT_VERSION "unknown"
+#endif
+
+namespace trailercert::cli {
+namespace {
+
+struct CertifyCommand {
+  std::string file;
+  std::string direction = "backward";
+  std::string out = "trailercert-out";
+  bool json = false;
+  CertifyOptions options;
+};
+
+int run_certify(CertifyCommand& c) {
+  if (c.direction != "forward" && c.direction != "backward") bad_option("--direction", c.direction, "must be 'forward' or 'backward'");
+  c.options.direction = c.direction == "forward" ? 1 : -1;
+  std::string why;
+  if (!c.options.IsValid(&why)) bad_option("certify options", "", why);
+  std::vector<std::string> warnings;
+  const VehicleGeometry vehicle = load_vehicle(c.file, &warnings);
+  for (const auto& w : warnings) std::cerr << "warning: " << w << '\n';
+  const ParameterSet set = c.options.parameter_set(vehicle);
+  validate_parameter_set(vehicle, set, "<command line>");
+
+  std::cerr << "certify: " << vehicle.name << ", " << c.direction << ", |kappa_r| <= " << set.max_curvature
+            << " 1/m: proving the LDI, LQ, LMI synthesis, simulation ...\n";
+  const CertifyResult r = certify(vehicle, c.options);
+  std::cerr << r.ldi.Report();
+  std::cerr << "timings [s]: global optimization " << r.seconds.optimization << ", interval proof "
+            << r.seconds.interval_proof << ", LQ " << r.seconds.lq << ", SDP " << r.seconds.sdp << ", simulation "
+            << r.seconds.simulation << ", total " << r.seconds.total << '\n';
+  if (!r.certified) {
+    if (c.json) print_json({{"certified", false}, {"reason", r.reason}});
+    throw NegativeAnswer("not certified: " + r.reason);
+  }
+  std::filesystem::create_directories(c.out);
+  const std::string certificate = (std::filesystem::path(c.out) / "certificate.json").string();
+  const std::string html = (std::filesystem::path(c.out) / "report.html").string();
+  report::write_file_atomically(certificate, certificate_json(r, TRAILERCERT_VERSION).dump(1) + "\n");
+  write_report(r, html);
+  if (c.json) {
+    print_json({{"certified", true},
+                {"checked", false},
+                {"certificate", certificate},
+                {"report", html},
+                {"decay_rate", r.decay_rate},
+                {"vertices", r.ldi.vertices.size()},
+                {"varying_entries", r.ldi.varying().size()},
+                {"proof_boxes", r.ldi.proof.leaves.size()},
+                {"K", std::vector<double>(r.K.data(), r.K.data() + r.K.size())},
+                {"closed_loop", r.run.distance.empty() ? "not simulated" : sim::to_string(r.run.end)},
+                {"monte_carlo", {{"runs", r.monte_carlo.runs}, {"V_grew", r.monte_carlo.V_grew},
+                                 {"left_domain", r.monte_carlo.left_domain}}},
+                {"seconds", r.seconds.total},
+                {"timings", {{"global_optimization", r.seconds.optimization}, {"interval_proof", r.seconds.interval_proof},
+                             {"lq", r.seconds.lq}, {"sdp", r.seconds.sdp}, {"margins", r.seconds.margins},
+                             {"simulation", r.seconds.simulation}}}});
+  } else {
+    std::cout << "certified (unchecked): " << vehicle.name << " " << c.direction << ", decay rate " << r.decay_rate
+              << ", " << r.ldi.vertices.size() << " LDI vertices\n  K = " << r.K << "\n  closed loop on the figure eight: "
+              << (r.run.distance.empty() ? "not simulated" : sim::to_string(r.run.end)) << "; Monte Carlo "
+              << r.monte_carlo.runs << " runs, V grew in " << r.monte_carlo.V_grew << ", left the domain in "
+              << r.monte_carlo.left_domain << "\n  wrote " << certificate << " and " << html << '\n';
+  }
+  return kOk;
+}
+
+}  // namespace
+
+void add_certify_commands(CLI::App& app, int& exit_code) {
+  auto command = std::make_shared<CertifyCommand>();
+  CLI::App* sub = app.add_subcommand("certify", "Certify a path-following controller for a vehicle (LDI, LQ, LMI, simulation)");
+  sub->add_option("VEHICLE", command->file, "vehicle YAML file")->required()->check(CLI::ExistingFile);
+  sub->add_option("--direction", command->direction, "backward (default) or forward");
+  sub->add_option("--max-curvature", command->options.max_curvature,
+                  "bound on the nominal truck curvature [1/m] (default 0.8 min(kappa_max, equilibrium limit))");
+  sub->add_option("--joint-band", command->options.joint_band, "nominal joint angles within this of the equilibrium [rad]")
+      ->capture_default_str();
+  sub->add_option("--slope-bound", command->options.slope_bound, "bound on d beta_r / ds [rad/m]")->capture_default_str();
+  sub->add_option("--decay-rate", command->options.decay_rate, "decay rate eps of V [1/m]")->capture_default_str();
+  sub->add_option("--monte-carlo", command->options.monte_carlo_runs, "Monte Carlo runs")->capture_default_str();
+  sub->add_option("--seed", command->options.seed, "seed of the Monte Carlo runs")->capture_default_str();
+  sub->add_flag("--no-simulate", [command](std::int64_t) { command->options.simulate = false; }, "skip simulation");
+  sub->add_option("--out", command->out, "output directory")->capture_default_str();
+  sub->add_flag("--json", command->json, "machine-readable summary on stdout");
+  sub->callback([command, &exit_code] { exit_code = run_certify(*command); });
+}
+
+}  // namespace trailercert::cli
