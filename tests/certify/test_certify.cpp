@@ -102,3 +102,20 @@ TEST(Certify, BadOptionsAreInputErrors) {
 
 }  // namespace
 }  // namespace trailercert
+
+namespace trailercert {
+namespace {
+
+// Straight lines only (kappa-bar = 0): certified, and the figure-eight demonstration is skipped
+// instead of failing.
+TEST(Certify, StraightPathsOnly) {
+  CertifyOptions o;
+  o.max_curvature = 0.0;
+  o.monte_carlo_runs = 2;
+  const CertifyResult r = certify(load("truck-dolly-trailer.yaml"), o);
+  EXPECT_TRUE(r.certified) << r.reason;
+  EXPECT_TRUE(r.run.distance.empty());
+}
+
+}  // namespace
+}  // namespace trailercert

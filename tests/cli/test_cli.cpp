@@ -257,6 +257,8 @@ TEST(CliCertify, CertifiesTheDefaultTruckAndWritesBothFiles) {
 
 TEST(CliCertify, NotCertifiedExitsOneAndWritesNothing) {
   const fs::path out = scratch() / "certify-no";
+  fs::create_directories(out);
+  std::ofstream(out / "certificate.json") << "{}";  // a stale certificate from an earlier run
   const CliRun r = run("certify " + kTruck + " --decay-rate 2 --no-simulate --out " + out.string());
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_NE(r.err.find("not certified"), std::string::npos) << r.err;
@@ -265,6 +267,7 @@ TEST(CliCertify, NotCertifiedExitsOneAndWritesNothing) {
 
 TEST(CliCertify, BadInputExitsTwo) {
   EXPECT_EQ(run("certify " + kTruck + " --direction sideways").code, 2);
+  EXPECT_EQ(run("certify " + kTruck + " --max-curvature -0.1").code, 2);
   const CliRun r = run("certify " + kTruck + " --max-curvature 0.5 --no-simulate");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("max_curvature"), std::string::npos) << r.err;

@@ -42,15 +42,19 @@ int run_certify(CertifyCommand& c) {
   std::cerr << "timings [s]: global optimization " << r.seconds.optimization << ", interval proof "
             << r.seconds.interval_proof << ", LQ " << r.seconds.lq << ", SDP " << r.seconds.sdp << ", simulation "
             << r.seconds.simulation << ", total " << r.seconds.total << '\n';
+  const std::filesystem::path stale = std::filesystem::path(c.out) / "certificate.json";
   if (!r.certified) {
+    // No certificate may survive a run that did not certify (e.g. from an earlier run in DIR).
+    std::error_code ignored;
+    std::filesystem::remove(stale, ignored);
     if (c.json) print_json({{"certified", false}, {"reason", r.reason}});
     throw NegativeAnswer("not certified: " + r.reason);
   }
   std::filesystem::create_directories(c.out);
   const std::string certificate = (std::filesystem::path(c.out) / "certificate.json").string();
   const std::string html = (std::filesystem::path(c.out) / "report.html").string();
+  write_report(r, html);  // the certificate last: it exists only if everything before succeeded
   report::write_file_atomically(certificate, certificate_json(r, TRAILERCERT_VERSION).dump(1) + "\n");
-  write_report(r, html);
   if (c.json) {
     print_json({{"certified", true},
                 {"checked", false},
@@ -86,7 +90,8 @@ void add_certify_commands(CLI::App& app, int& exit_code) {
   sub->add_option("VEHICLE", command->file, "vehicle YAML file")->required()->check(CLI::ExistingFile);
   sub->add_option("--direction", command->direction, "backward (default) or forward");
   sub->add_option("--max-curvature", command->options.max_curvature,
-                  "bound on the nominal truck curvature [1/m] (default 0.8 min(kappa_max, equilibrium limit))");
+                  "bound on the nominal truck curvature [1/m] (default 0.8 min(kappa_max, equilibrium limit))")
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--joint-band", command->options.joint_band, "nominal joint angles within this of the equilibrium [rad]")
       ->capture_default_str();
   sub->add_option("--slope-bound", command->options.slope_bound, "bound on d beta_r / ds [rad/m]")->capture_default_str();

@@ -74,13 +74,19 @@ CertifyResult certify(const VehicleGeometry& vehicle, const CertifyOptions& opti
   }
 
   // 1. The proved LDI.
-  r.ldi = ldi::build_ldi(vehicle, r.set, options.ldi);
+  try {
+    r.ldi = ldi::build_ldi(vehicle, r.set, options.ldi);
+  } catch (const std::runtime_error& e) {
+    r.reason = std::string("no proved LDI for this parameter set: ") + e.what();
+    r.seconds.total = since(t_start);
+    return r;
+  }
   r.seconds.optimization = r.ldi.optimization_seconds;
   r.seconds.interval_proof = r.ldi.proof_seconds;
 
   for (const ldi::EntryBound& e : r.ldi.entries) {
     if (!std::isfinite(e.lo) || !std::isfinite(e.hi)) {
-      r.reason = "the parameter set reaches where the linearized model is unbounded (" + e.name +
+      r.reason = "the parameter set reaches where the linearized model is unbounded in interval arithmetic (" + e.name +
                  " has no finite bound: a joint angle near pi/2 or outside the domain of definition)";
       r.seconds.total = since(t_start);
       return r;
@@ -150,7 +156,9 @@ CertifyResult certify(const VehicleGeometry& vehicle, const CertifyOptions& opti
   }
 
   // 5. Falsification: the nonlinear closed loop on a figure eight, and Monte Carlo.
-  if (options.simulate && r.certified) {
+  // A figure eight needs some curvature: below 1 % of kappa_max (e.g. a straight-lines-only
+  // parameter set) the demonstration is skipped rather than made kilometres long.
+  if (options.simulate && r.certified && r.set.max_curvature >= 0.01 * vehicle.max_curvature()) {
     t0 = Clock::now();
     sim::ClosedLoopOptions sim_options;
     sim_options.direction = options.direction;

@@ -330,8 +330,11 @@ ProvedLdi build_ldi(const VehicleGeometry& vehicle, const ParameterSet& set, con
     b.index = e;
     b.name = jacobian_entry_name(nx, e);
     b.straight = straight[e];
-    const double centre = whole[e].mid();
-    b.varying = whole[e].width() > options.varying_tolerance * (1.0 + std::abs(centre));
+    // An entry whose whole-box enclosure is not finite stays "fixed" here, gets the (infinite)
+    // hull of its leaf enclosures below, and certify() rejects the set as unbounded: sound, and
+    // fast, where optimizing it would chase a pole.
+    const double centre = whole[e].is_finite() ? whole[e].mid() : 0.0;
+    b.varying = whole[e].is_finite() && whole[e].width() > options.varying_tolerance * (1.0 + std::abs(centre));
     if (b.varying) {
       const Extremum mn = extremize(vehicle, set, e, 1.0, options);
       const Extremum mx = extremize(vehicle, set, e, -1.0, options);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <limits>
 #include <stdexcept>
 
 #include <Eigen/Cholesky>
@@ -222,7 +223,10 @@ ClosedLoopRun simulate_closed_loop(const VehicleGeometry& vehicle, const Referen
     reference.pose(y(0), px, py, heading);
     run.x.push_back(px - e(0) * std::sin(heading));  // z~ along the left normal
     run.y.push_back(py + e(0) * std::cos(heading));
-    if (k > 0 && V0 > 0.0) run.max_V_increase = std::max(run.max_V_increase, (run.V[k] - run.V[k - 1]) / V0);
+    if (k > 0 && V0 > 0.0) {
+      const double rise = (run.V[k] - run.V[k - 1]) / V0;
+      run.max_V_increase = std::isfinite(rise) ? std::max(run.max_V_increase, rise) : std::numeric_limits<double>::infinity();
+    }
   }
   run.final_error_norm = run.error.empty() ? 0.0 : run.error.back().norm();
   if (traj.status == IntegrationStatus::kEvent) {
@@ -267,7 +271,8 @@ MonteCarlo monte_carlo(const VehicleGeometry& vehicle, const ReferencePath& refe
     const ClosedLoopRun run = simulate_closed_loop(vehicle, reference, K, P, x0, options);
     ++mc.runs;
     const bool grew = run.max_V_increase > 1e-9;
-    const bool left = run.end == RunEnd::left_domain || run.end == RunEnd::left_tube;
+    // Every run that does not reach the end (left the domain or tube, stalled, failed) counts.
+    const bool left = run.end != RunEnd::reached_end;
     mc.V_grew += grew ? 1 : 0;
     mc.left_domain += left ? 1 : 0;
     if (run.end == RunEnd::reached_end && run.V.back() < 0.01 * level) ++mc.converged;

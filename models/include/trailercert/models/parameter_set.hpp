@@ -53,7 +53,7 @@ std::vector<T> equilibrium_joints(const VehicleGeometry& vehicle, const T& kappa
   T k = kappa;
   for (std::size_t i = 1; i <= n; ++i) {
     const double l = vehicle.length(i + 1), m = vehicle.hitch_offset(i);
-    const T next = k / sqrt(T(1.0) + (m * m - l * l) * (k * k));
+    const T next = k / sqrt(T(1.0) + (T(m) * T(m) - T(l) * T(l)) * (k * k));  // no rounded constant
     joints[joint_slot(n, i + 1)] = atan(m * k) + atan(l * next);
     k = next;
   }

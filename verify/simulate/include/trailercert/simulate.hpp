@@ -82,7 +82,7 @@ ClosedLoopRun simulate_closed_loop(const VehicleGeometry& vehicle, const Referen
 struct MonteCarlo {
   int runs = 0;
   int V_grew = 0;        // runs in which V increased anywhere by more than 1e-9 V(0)
-  int left_domain = 0;   // runs that left the domain of definition or the Frenet tube
+  int left_domain = 0;   // runs that did not reach the end: left the domain or the tube, or stalled
   int converged = 0;     // runs that reached the end with V below 1 % of V(0)
   double level = 0.0;    // initial errors on the level set V = level
   std::vector<Eigen::VectorXd> counterexamples;  // initial errors of the runs that failed
