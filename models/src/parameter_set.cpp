@@ -17,11 +17,22 @@ std::string number_text(double v) {
   return os.str();
 }
 
-std::string joint_name(std::size_t num_trailers, std::size_t slot) {
-  return "beta" + std::to_string(num_trailers + 1 - slot);
+}  // namespace
+
+std::vector<std::string> joint_names(std::size_t num_trailers) {
+  std::vector<std::string> names;
+  for (std::size_t i = num_trailers + 1; i >= 2; --i) names.push_back("beta" + std::to_string(i));
+  return names;
 }
 
-}  // namespace
+std::vector<std::string> joint_names(const VehicleGeometry& vehicle) { return joint_names(vehicle.num_trailers()); }
+
+std::vector<std::string> error_state_names(const VehicleGeometry& vehicle) {
+  const std::string last = std::to_string(vehicle.num_trailers() + 1);
+  std::vector<std::string> names = {"z" + last, "theta" + last};
+  for (std::string& b : joint_names(vehicle)) names.push_back(std::move(b));
+  return names;
+}
 
 std::vector<double> ParameterSet::lower() const {
   std::vector<double> lo{-max_curvature};
@@ -38,10 +49,10 @@ std::vector<double> ParameterSet::upper() const {
 }
 
 std::vector<std::string> ParameterSet::names() const {
+  const std::vector<std::string> joints = joint_names(joint_band.size());  // one band per joint
   std::vector<std::string> names{"kappa_r"};
-  const std::size_t n = joint_band.size();
-  for (std::size_t k = 0; k < n; ++k) names.push_back("delta_" + joint_name(n, k));
-  for (std::size_t k = 0; k < slope_bound.size(); ++k) names.push_back("sigma_" + joint_name(n, k));
+  for (const std::string& j : joints) names.push_back("delta_" + j);
+  for (const std::string& j : joints) names.push_back("sigma_" + j);
   return names;
 }
 

@@ -30,19 +30,6 @@ VehicleGeometry load_with_warnings(const std::string& file) {
   return v;
 }
 
-std::vector<std::string> joint_names(const VehicleGeometry& v) {
-  std::vector<std::string> names;
-  for (std::size_t i = v.num_trailers() + 1; i >= 2; --i) names.push_back("beta" + std::to_string(i));
-  return names;
-}
-
-std::vector<std::string> error_state_names(const VehicleGeometry& v) {
-  const std::string last = std::to_string(v.num_trailers() + 1);
-  std::vector<std::string> names = {"z" + last, "theta" + last};
-  for (auto& b : joint_names(v)) names.push_back(b);
-  return names;
-}
-
 std::string model_name(const VehicleGeometry& v) {
   const std::size_t n = v.num_trailers();
   if (n == 0) return "kinematic bicycle (2.11)";

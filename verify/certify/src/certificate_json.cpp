@@ -41,12 +41,6 @@ json vehicle_json(const VehicleGeometry& v) {
           {"trailers", trailers}};
 }
 
-std::vector<std::string> error_state_names(std::size_t n) {
-  std::vector<std::string> names{"z" + std::to_string(n + 1), "theta" + std::to_string(n + 1)};
-  for (std::size_t i = n + 1; i >= 2; --i) names.push_back("beta" + std::to_string(i));
-  return names;
-}
-
 }  // namespace
 
 std::string hex_float(double value) {
@@ -56,14 +50,13 @@ std::string hex_float(double value) {
 }
 
 json certificate_json(const CertifyResult& r, const std::string& tool_version) {
-  const std::size_t n = r.vehicle.num_trailers();
   json c;
   c["format"] = "trailercert-certificate";
   c["format_version"] = 1;
   c["tool"] = {{"name", "trailercert"}, {"version", tool_version}};
   c["checked"] = false;  // until the independent checker has accepted it
   c["model"] = {{"id", "n-trailer-frenet-path-error"}, {"version", 1},
-                {"state", error_state_names(n)}, {"input", "kappa_error"},
+                {"state", error_state_names(r.vehicle)}, {"input", "kappa_error"},
                 {"convention", "x~' = A x~ + B kappa~ per metre driven by the truck's rear axle; kappa = kappa_r + K x~"}};
   c["vehicle"] = vehicle_json(r.vehicle);
   c["direction"] = r.set.direction > 0 ? "forward" : "backward";

@@ -121,7 +121,8 @@ CertifyResult certify(const VehicleGeometry& vehicle, const CertifyOptions& opti
   r.seconds.sdp = since(t0);
   r.decay_rate = options.decay_rate;
   if (!r.design.feasible) {
-    r.reason = "the LMIs (4.48)-(4.50) have no solution for this parameter set at decay rate " +
+    // The message says whether the solver proved infeasibility or merely stopped.
+    r.reason = "no K and P from the LMIs (4.48)-(4.50) for this parameter set at decay rate " +
                std::to_string(options.decay_rate) + ": " + r.design.message;
     r.seconds.total = since(t_start);
     return r;
@@ -131,21 +132,32 @@ CertifyResult certify(const VehicleGeometry& vehicle, const CertifyOptions& opti
   t0 = Clock::now();
   r.K = r.design.K;
   Eigen::MatrixXd P = 0.5 * (r.design.P + r.design.P.transpose());
-  P /= min_eigenvalue(P);
+  const double p_min = min_eigenvalue(P);
+  if (!(p_min > 0.0)) {
+    r.reason = "the synthesized P is not positive definite in double precision";
+    r.seconds.total = since(t_start);
+    return r;
+  }
+  P /= p_min;
   r.P = 0.5 * (P + P.transpose());
   r.margin_P = 0.5 * min_eigenvalue(r.P);
-  double smallest = std::numeric_limits<double>::infinity();
-  for (const ldi::Vertex& v : r.ldi.vertices) {
-    const Eigen::MatrixXd Acl = v.A + v.B * r.K;
-    const Eigen::MatrixXd M = -(Acl.transpose() * r.P + r.P * Acl + 2.0 * r.decay_rate * r.P);
-    smallest = std::min(smallest, min_eigenvalue(0.5 * (M + M.transpose())));
-  }
+  const std::vector<double> margins = lmi::vertex_margins(vertices, r.K, r.P, r.decay_rate);
+  const double smallest = *std::min_element(margins.begin(), margins.end());
   r.smallest_vertex_eigenvalue = smallest;
   r.margin_vertices = 0.5 * smallest;
   // ||dM||_2 <= 2 ||P||_2 (||dA||_2 + ||dB||_2 ||K||_2), each norm bounded by its entry sum.
-  r.perturbation_bound = 2.0 * abs_sum(r.P) * (abs_sum(r.ldi.fixed_radius_A) + abs_sum(r.ldi.fixed_radius_B) * abs_sum(r.K));
+  // Rounded up by a relative 1e-12 so that its exact recomputation cannot exceed the record.
+  r.perturbation_bound = (1.0 + 1e-12) * 2.0 * abs_sum(r.P) *
+                         (abs_sum(r.ldi.fixed_radius_A) + abs_sum(r.ldi.fixed_radius_B) * abs_sum(r.K));
+  // The eigenvalues in double are accurate to about 1e-16 ||M||; demand far more than that, with
+  // ||M|| <= 2 ||P|| (||A|| + ||B|| ||K|| + eps) bounded by entry sums over the vertices.
+  double vertex_scale = 0.0;
+  for (const ldi::Vertex& v : r.ldi.vertices) {
+    vertex_scale = std::max(vertex_scale, abs_sum(v.A) + abs_sum(v.B) * abs_sum(r.K) + r.decay_rate);
+  }
+  const double rounding_floor = 1e-12 * 2.0 * abs_sum(r.P) * vertex_scale;
   r.seconds.margins = since(t0);
-  if (!(smallest > 0.0)) {
+  if (!(smallest > rounding_floor)) {
     r.reason = "the synthesized K and P do not satisfy the vertex LMIs in double precision (smallest eigenvalue " +
                std::to_string(smallest) + ")";
   } else if (!(r.margin_vertices > r.perturbation_bound)) {

@@ -78,13 +78,9 @@ void write_report(const CertifyResult& r, const std::string& path) {
 
     rp::LinePlot errors{.title = "Error states", .x_label = "distance driven [m]", .y_label = "error"};
     const std::size_t nx = r.run.error.front().size();
-    const std::vector<std::string> state_names = [&] {
-      std::vector<std::string> s{"z~ [m]", "theta~ [rad]"};
-      for (std::size_t i = r.vehicle.num_trailers() + 1; i >= 2; --i) s.push_back("beta" + std::to_string(i) + "~ [rad]");
-      return s;
-    }();
+    const std::vector<std::string> state_names = error_state_names(r.vehicle);
     for (std::size_t k = 0; k < nx; ++k) {
-      rp::Series s{.label = state_names[k], .x = r.run.distance};
+      rp::Series s{.label = state_names[k] + "~" + (k == 0 ? " [m]" : " [rad]"), .x = r.run.distance};
       for (const Eigen::VectorXd& e : r.run.error) s.y.push_back(e(static_cast<Eigen::Index>(k)));
       errors.series.push_back(std::move(s));
     }

@@ -44,7 +44,9 @@ std::vector<Dual<Interval>> entries_with_gradient_on(const VehicleGeometry& vehi
 
 Interval intersect(const Interval& a, const Interval& b) {
   const double lo = std::max(a.lo(), b.lo()), hi = std::min(a.hi(), b.hi());
-  return lo <= hi ? Interval(lo, hi) : a;  // disjoint cannot happen for two enclosures
+  // Two enclosures of the same value always meet: disjoint ones are a bug, never ignored.
+  if (!(lo <= hi)) throw std::logic_error("ldi: disjoint enclosures of one entry (an unsound interval operation)");
+  return Interval(lo, hi);
 }
 
 // The mean-value form J(c) + sum_i dJ/dp_i(X) (X_i - c_i) of every entry, intersected with the
@@ -59,7 +61,7 @@ void mean_value_refine(const VehicleGeometry& vehicle, const ParameterSet& set, 
   for (std::size_t k = 0; k < natural.size(); ++k) {
     Interval mv = at_centre[k];
     for (std::size_t i = 0; i < dim; ++i) {
-      mv = mv + graded[k].derivative(i) * Interval(box.lo[i] - point.lo[i], box.hi[i] - point.lo[i]);
+      mv = mv + graded[k].derivative(i) * (Interval(box.lo[i], box.hi[i]) - Interval(point.lo[i]));  // X_i - c_i, rounded outwards
     }
     natural[k] = intersect(natural[k], mv);
   }
@@ -121,6 +123,7 @@ Extremum extremize(const VehicleGeometry& vehicle, const ParameterSet& set, std:
     x0.push_back(0.5 * (lo[i] + hi[i]));
   }
   auto run = [&](nlopt::algorithm algorithm, int evaluations, std::vector<double> start) {
+    if (evaluations <= 0) return;  // NLopt reads maxeval 0 as "no limit"
     nlopt::opt opt(algorithm, static_cast<unsigned>(free.size()));
     opt.set_lower_bounds(flo);
     opt.set_upper_bounds(fhi);
@@ -163,6 +166,16 @@ Extremum extremize(const VehicleGeometry& vehicle, const ParameterSet& set, std:
 double widen_down(double x, double amount) { return std::nextafter(x - amount, -std::numeric_limits<double>::infinity()); }
 double widen_up(double x, double amount) { return std::nextafter(x + amount, std::numeric_limits<double>::infinity()); }
 
+// The bound to prove for a varying entry: what the optimizer attained, widened by the slack
+// (a fraction of the range plus a few ulps of the magnitude) and by any extra widening that
+// earlier failed proofs asked for.
+void set_bound(EntryBound& b, double extra_lo, double extra_hi, const Options& options) {
+  const double slack = options.relative_slack * (b.found_hi - b.found_lo) +
+                       1e-14 * std::max(std::abs(b.found_lo), std::abs(b.found_hi));
+  b.lo = widen_down(b.found_lo, slack + extra_lo);
+  b.hi = widen_up(b.found_hi, slack + extra_hi);
+}
+
 }  // namespace
 
 bool Options::IsValid(std::string* reason) const {
@@ -198,7 +211,8 @@ Proof prove_entry_bounds(const VehicleGeometry& vehicle, const ParameterSet& set
   auto outside = [&](const std::vector<double>& p) -> std::ptrdiff_t {
     const std::vector<double> v = entries_at(vehicle, set, p);
     for (std::size_t e = 0; e < num_entries; ++e) {
-      if (!(v[e] >= lower[e] && v[e] <= upper[e])) return static_cast<std::ptrdiff_t>(e);
+      const bool obligation = std::isfinite(lower[e]) || std::isfinite(upper[e]);  // not a fixed entry
+      if (obligation && !(v[e] >= lower[e] && v[e] <= upper[e])) return static_cast<std::ptrdiff_t>(e);
     }
     return -1;
   };
@@ -343,10 +357,7 @@ ProvedLdi build_ldi(const VehicleGeometry& vehicle, const ParameterSet& set, con
       b.found_hi = -mx.value;
       b.argmin = mn.where;
       b.argmax = mx.where;
-      const double slack = options.relative_slack * (b.found_hi - b.found_lo) +
-                           1e-14 * std::max(std::abs(b.found_lo), std::abs(b.found_hi));
-      b.lo = widen_down(b.found_lo, slack);
-      b.hi = widen_up(b.found_hi, slack);
+      set_bound(b, 0.0, 0.0, options);
       // An entry that the optimizer finds constant although its enclosure is wide is a
       // cancellation (e.g. theta~' = theta' - kappa_r s' differentiated by a joint angle): it is
       // fixed, with the radius the proof's boxes give it (below).
@@ -369,6 +380,7 @@ ProvedLdi build_ldi(const VehicleGeometry& vehicle, const ParameterSet& set, con
   // A failed proof means the optimizer missed an extremum (a counterexample), or came within
   // rounding of it (a box that cannot be split): polish from where the proof failed, widen that
   // bound, and prove again.
+  std::vector<double> extra_lo(lower.size(), 0.0), extra_hi(upper.size(), 0.0);
   for (int round = 0;; ++round) {
     ldi.proof = prove_entry_bounds(vehicle, set, lower, upper, options);
     if (ldi.proof.status == ProofStatus::proved || ldi.proof.counterexample.empty() || round == 12) break;
@@ -376,18 +388,27 @@ ProvedLdi build_ldi(const VehicleGeometry& vehicle, const ParameterSet& set, con
     const bool below = !ldi.proof.failing_upper;
     const Extremum better = extremize(vehicle, set, f.index, below ? 1.0 : -1.0, options, &ldi.proof.counterexample);
     ldi.evaluations += better.evaluations;
+    // found_lo/found_hi stay attained values; when nothing beyond them is found, the bound was
+    // within rounding of the extremum and only the extra widening grows.
+    const double step = options.relative_slack * (f.found_hi - f.found_lo);
     if (below) {
-      if (better.value < f.found_lo) f.argmin = better.where;
-      // Nothing lower found: the bound was within rounding of the minimum; widen it anyway.
-      f.found_lo = std::min(f.found_lo, better.value) - options.relative_slack * (f.found_hi - f.found_lo);
+      if (better.value < f.found_lo) {
+        f.found_lo = better.value;
+        f.argmin = better.where;
+      } else {
+        extra_lo[f.index] += step;
+      }
     } else {
-      if (-better.value > f.found_hi) f.argmax = better.where;
-      f.found_hi = std::max(f.found_hi, -better.value) + options.relative_slack * (f.found_hi - f.found_lo);
+      if (-better.value > f.found_hi) {
+        f.found_hi = -better.value;
+        f.argmax = better.where;
+      } else {
+        extra_hi[f.index] += step;
+      }
     }
-    const double slack = options.relative_slack * (f.found_hi - f.found_lo) +
-                         1e-14 * std::max(std::abs(f.found_lo), std::abs(f.found_hi));
-    lower[f.index] = f.lo = widen_down(f.found_lo, slack);
-    upper[f.index] = f.hi = widen_up(f.found_hi, slack);
+    set_bound(f, extra_lo[f.index], extra_hi[f.index], options);
+    lower[f.index] = f.lo;
+    upper[f.index] = f.hi;
   }
   if (ldi.proof.status != ProofStatus::proved) {
     throw std::runtime_error("LDI bounds not proved: " + ldi.proof.message);

@@ -23,6 +23,13 @@ void locate(const std::vector<double>& s, double at, std::size_t& i, double& w) 
 
 double lerp(const std::vector<double>& v, std::size_t i, double w) { return (1.0 - w) * v[i] + w * v[i + 1]; }
 
+// Row-wise interpolation of per-sample vectors (joint angles, slopes).
+std::vector<double> lerp_rows(const std::vector<std::vector<double>>& rows, std::size_t i, double w) {
+  std::vector<double> out(rows[i].size());
+  for (std::size_t k = 0; k < out.size(); ++k) out[k] = (1.0 - w) * rows[i][k] + w * rows[i + 1][k];
+  return out;
+}
+
 }  // namespace
 
 NominalPathPoint<double> ReferencePath::nominal(double at) const {
@@ -31,10 +38,8 @@ NominalPathPoint<double> ReferencePath::nominal(double at) const {
   locate(s, at, i, w);
   NominalPathPoint<double> p;
   p.kappa = lerp(kappa, i, w);
-  for (std::size_t k = 0; k < joints[i].size(); ++k) {
-    p.joints.push_back((1.0 - w) * joints[i][k] + w * joints[i + 1][k]);
-    p.joint_slopes.push_back((1.0 - w) * slopes[i][k] + w * slopes[i + 1][k]);
-  }
+  p.joints = lerp_rows(joints, i, w);
+  p.joint_slopes = lerp_rows(slopes, i, w);
   return p;
 }
 
@@ -104,13 +109,8 @@ ReferencePath reference_from_curvature(const VehicleGeometry& vehicle,
     ref.y.push_back(lerp(raw.y, i, w));
     ref.theta.push_back(lerp(raw.theta, i, w));
     ref.kappa.push_back(lerp(raw.kappa, i, w));
-    std::vector<double> joints(n), slopes(n);
-    for (std::size_t j = 0; j < n; ++j) {
-      joints[j] = (1.0 - w) * raw.joints[i][j] + w * raw.joints[i + 1][j];
-      slopes[j] = (1.0 - w) * raw.slopes[i][j] + w * raw.slopes[i + 1][j];
-    }
-    ref.joints.push_back(std::move(joints));
-    ref.slopes.push_back(std::move(slopes));
+    ref.joints.push_back(lerp_rows(raw.joints, i, w));
+    ref.slopes.push_back(lerp_rows(raw.slopes, i, w));
   }
   return ref;
 }

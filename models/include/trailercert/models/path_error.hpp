@@ -13,11 +13,18 @@
 #include <cmath>
 #include <cstddef>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "trailercert/models/kinematics.hpp"
 
 namespace trailercert {
+
+// Names in state order: joint_names = ("beta3", "beta2") and error_state_names =
+// ("z3", "theta3", "beta3", "beta2") for the truck-dolly-trailer.
+std::vector<std::string> joint_names(std::size_t num_trailers);
+std::vector<std::string> joint_names(const VehicleGeometry& vehicle);
+std::vector<std::string> error_state_names(const VehicleGeometry& vehicle);
 
 template <class T>
 struct NominalPathPoint {

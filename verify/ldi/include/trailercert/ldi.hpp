@@ -8,9 +8,12 @@
 //
 // How (docs/certify.md):
 //  1. Every entry of (A, B) is evaluated in interval arithmetic on the whole parameter box.  An
-//     entry whose enclosure is narrower than Options::varying_tolerance is "fixed": it keeps the
-//     double nearest its centre, and its enclosure's radius goes into the certificate as a
-//     perturbation that the Lyapunov margins must absorb.
+//     entry whose enclosure is narrower than Options::varying_tolerance (or that the optimizer
+//     finds constant) is not optimized; after the proof, its bound is the hull of its enclosures
+//     over the proof's leaves.  If that hull is still narrower than the tolerance the entry is
+//     "fixed": every vertex holds its straight-path value and the hull's radius about it goes
+//     into the certificate as a perturbation that the Lyapunov margins must absorb.  A wider hull
+//     (an interval cancellation) makes it a vertex coordinate.
 //  2. For each varying entry, NLopt finds its minimum and maximum over the box (DIRECT-L, then a
 //     BOBYQA polish from the best point).  These are candidates, not proofs.
 //  3. The candidates, widened by Options::relative_slack of the range, are PROVED by interval
@@ -48,7 +51,7 @@ struct EntryBound {
   std::string name;                // "A[1][2]"
   bool varying = false;
   double lo = 0.0, hi = 0.0;       // proved: the entry lies in [lo, hi] on the whole parameter set
-  double found_lo = 0.0, found_hi = 0.0;  // attained by the optimizer (varying entries)
+  double found_lo = 0.0, found_hi = 0.0;  // attained by the optimizer at argmin / argmax
   std::vector<double> argmin, argmax;     // parameters where found_lo / found_hi are attained
   double straight = 0.0;           // value on the straight path (p = 0)
   // found_hi > found_lo: the bounds are attained up to the slack.  An entry the optimizer finds
