@@ -15,6 +15,13 @@ if(TRAILERCERT_SANITIZE)
   target_link_options(trailercert_build_flags INTERFACE -fsanitize=address,undefined)
 endif()
 
+if(TRAILERCERT_FUZZ)
+  # Coverage instrumentation for libFuzzer in every library the fuzz target links.
+  target_compile_options(trailercert_build_flags INTERFACE
+    -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(trailercert_build_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
 # Attach the project's flags to a target without exporting them to consumers.
 function(trailercert_use_build_flags target)
   target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:trailercert_build_flags>)

@@ -3,8 +3,18 @@ add_executable(trailercert
   trailercert/main.cpp
   trailercert/model_commands.cpp
   trailercert/sdp_commands.cpp
-  trailercert/certify_commands.cpp)
-target_link_libraries(trailercert PRIVATE trailercert::models trailercert::sdp trailercert::certify trailercert::report CLI11::CLI11 nlohmann_json::nlohmann_json)
+  trailercert/certify_commands.cpp
+  trailercert/check_commands.cpp)
+target_link_libraries(trailercert PRIVATE trailercert::models trailercert::sdp trailercert::certify trailercert::report
+                      trailercert::check CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(trailercert PRIVATE TRAILERCERT_VERSION="${PROJECT_VERSION}")
 trailercert_use_build_flags(trailercert)
 install(TARGETS trailercert EXPORT trailercertTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The checker alone: the certificate format, models, GMP and CLI11 — nothing of synthesis or
+# verify, no NLopt (tests/certificates checks its link line).
+add_executable(trailercert-check trailercert-check/main.cpp trailercert/check_commands.cpp)
+target_link_libraries(trailercert-check PRIVATE trailercert::check CLI11::CLI11)
+target_compile_definitions(trailercert-check PRIVATE TRAILERCERT_VERSION="${PROJECT_VERSION}")
+trailercert_use_build_flags(trailercert-check)
+install(TARGETS trailercert-check EXPORT trailercertTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

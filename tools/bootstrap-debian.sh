@@ -14,6 +14,7 @@ PACKAGES=(
   libboost-dev                                   # Boost headers
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev  # YAML in, JSON out, command line
   libgtest-dev libgmock-dev libbenchmark-dev     # tests and benchmarks
+  clang libclang-rt-14-dev                       # libFuzzer target of the certificate checker
   coinor-csdp sdpa libopenblas0 python3 time     # SDP peers and the benchmark driver
 )
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite, as CI runs it: set up, build Release with warnings as errors and run
-# every test; then build with AddressSanitizer + UndefinedBehaviorSanitizer and run the fast tests.
+# every test; then build with AddressSanitizer + UndefinedBehaviorSanitizer and run the fast tests;
+# then fuzz the certificate checker with libFuzzer (clang) for a bounded time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/bootstrap-debian.sh
@@ -16,3 +17,12 @@ cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DTRAILERCERT_SANITIZE=ON 
 cmake --build build-sanitize -j "$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-sanitize -L fast -j "$jobs" --output-on-failure --timeout 1200
+
+echo "== libFuzzer (clang, ASan + UBSan): the certificate reader and checker for 60 s"
+CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRAILERCERT_FUZZ=ON -DTRAILERCERT_BUILD_TESTS=OFF
+cmake --build build-fuzz -j "$jobs" --target fuzz_check
+corpus=$(mktemp -d)
+trap 'rm -rf "$corpus"' EXIT
+cp certificates/examples/*.json "$corpus"/   # seeds: the shipped certificates
+build-fuzz/certificates/fuzz/fuzz_check -max_total_time=60 -max_len=131072 -timeout=10 -rss_limit_mb=4096 \
+  -print_final_stats=1 "$corpus"

@@ -1,6 +1,8 @@
 #include "trailercert/models/interval.hpp"
 
 #include <array>
+#include <bit>
+#include <cstdint>
 #include <ostream>
 
 namespace trailercert {
@@ -9,9 +11,16 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kLibmUlps = 4;
 
-// One ulp outwards: encloses a correctly rounded (round-to-nearest) elementary operation.
-double down(double x) { return std::nextafter(x, -kInf); }
-double up(double x) { return std::nextafter(x, kInf); }
+// One ulp outwards: encloses a correctly rounded (round-to-nearest) elementary operation.  The
+// same as std::nextafter(x, +-inf), on the bit pattern (the hot path of every interval proof):
+// IEEE 754 doubles of one sign are ordered like their bit patterns.
+double up(double x) {
+  if (std::isnan(x) || x == kInf) return x;
+  if (x == 0.0) return std::numeric_limits<double>::denorm_min();
+  const auto bits = std::bit_cast<std::uint64_t>(x);
+  return std::bit_cast<double>(x > 0.0 ? bits + 1 : bits - 1);
+}
+double down(double x) { return -up(-x); }
 
 double down_n(double x, int n) {
   for (int i = 0; i < n; ++i) x = down(x);
@@ -70,15 +79,21 @@ Interval operator-(const Interval& a, const Interval& b) {
 Interval operator-(const Interval& a) { return Interval(-a.hi(), -a.lo()); }
 
 Interval operator*(const Interval& a, const Interval& b) {
+  // Fast paths, common in the duals of the models: an exact zero (0 * anything is 0 here, as in
+  // mul_or_zero), a factor of +-1, and a product of two points, which needs no widening when it is exact (this
+  // keeps point intervals of 0 and 1 exact).
+  const bool a_point = a.lo() == a.hi(), b_point = b.lo() == b.hi();
+  if ((a_point && a.lo() == 0.0) || (b_point && b.lo() == 0.0)) return Interval(0.0);
+  if (a_point && (a.lo() == 1.0 || a.lo() == -1.0)) return a.lo() > 0.0 ? b : -b;  // exact
+  if (b_point && (b.lo() == 1.0 || b.lo() == -1.0)) return b.lo() > 0.0 ? a : -a;
+  if (a_point && b_point) {
+    const double p = a.lo() * b.lo();
+    return std::fma(a.lo(), b.lo(), -p) == 0.0 ? Interval(p) : Interval(down(p), up(p));
+  }
   const std::array<double, 4> p = {mul_or_zero(a.lo(), b.lo()), mul_or_zero(a.lo(), b.hi()),
                                    mul_or_zero(a.hi(), b.lo()), mul_or_zero(a.hi(), b.hi())};
   const auto [mn, mx] = std::minmax_element(p.begin(), p.end());
-  // A product that is exact needs no widening, which keeps point intervals of 0 and 1 exact.
-  const double lo = (a.lo() == a.hi() && b.lo() == b.hi() && std::fma(a.lo(), b.lo(), -*mn) == 0.0)
-                        ? *mn : down(*mn);
-  const double hi = (a.lo() == a.hi() && b.lo() == b.hi() && std::fma(a.lo(), b.lo(), -*mx) == 0.0)
-                        ? *mx : up(*mx);
-  return Interval(lo, hi);
+  return Interval(down(*mn), up(*mx));
 }
 
 Interval operator/(const Interval& a, const Interval& b) {

@@ -96,4 +96,38 @@ std::string jacobian_entry_name(std::size_t num_states, std::size_t e) {
   return "B[" + std::to_string(e - num_states * num_states) + "][0]";
 }
 
+std::vector<Interval> natural_jacobian_enclosure(const VehicleGeometry& vehicle, int direction,
+                                                 const std::vector<double>& lo, const std::vector<double>& hi) {
+  if (lo.size() != hi.size()) throw std::invalid_argument("jacobian enclosure: lo and hi differ in length");
+  std::vector<Interval> p;
+  p.reserve(lo.size());
+  for (std::size_t i = 0; i < lo.size(); ++i) p.emplace_back(lo[i], hi[i]);
+  return error_jacobian_entries(vehicle, direction, nominal_at(vehicle, p));
+}
+
+std::vector<Interval> jacobian_enclosure(const VehicleGeometry& vehicle, int direction, const std::vector<double>& lo,
+                                         const std::vector<double>& hi, std::vector<Dual<Interval>>* gradients) {
+  const std::size_t dim = lo.size();
+  std::vector<Interval> result = natural_jacobian_enclosure(vehicle, direction, lo, hi);
+  // Gradients over the box: nested duals (outer: error state and input, inner: parameters).
+  std::vector<Dual<Interval>> p;
+  p.reserve(dim);
+  for (std::size_t i = 0; i < dim; ++i) p.push_back(Dual<Interval>::variable(Interval(lo[i], hi[i]), i, dim));
+  std::vector<Dual<Interval>> graded = error_jacobian_entries(vehicle, direction, nominal_at(vehicle, p));
+  std::vector<Interval> centre(dim);
+  for (std::size_t i = 0; i < dim; ++i) centre[i] = Interval(lo[i] + 0.5 * (hi[i] - lo[i]));
+  const std::vector<Interval> at_centre = error_jacobian_entries(vehicle, direction, nominal_at(vehicle, centre));
+  for (std::size_t k = 0; k < result.size(); ++k) {
+    Interval mv = at_centre[k];
+    for (std::size_t i = 0; i < dim; ++i) {
+      mv = mv + graded[k].derivative(i) * (Interval(lo[i], hi[i]) - centre[i]);  // X_i - c_i, rounded outwards
+    }
+    const double l = std::max(result[k].lo(), mv.lo()), h = std::min(result[k].hi(), mv.hi());
+    if (!(l <= h)) throw std::logic_error("jacobian enclosure: disjoint enclosures of one entry (an unsound interval operation)");
+    result[k] = Interval(l, h);
+  }
+  if (gradients != nullptr) *gradients = std::move(graded);
+  return result;
+}
+
 }  // namespace trailercert

@@ -43,7 +43,9 @@ TEST(Certify, DefaultTruckBackwardAndItsCertificate) {
     EXPECT_TRUE(c.contains(key)) << key;
   }
   EXPECT_EQ(c["direction"], "backward");
-  EXPECT_FALSE(c["checked"].get<bool>());
+  EXPECT_FALSE(c.contains("checked"));  // every certificate that certify() keeps has been checked
+  EXPECT_EQ(r.check.verdict, check::Verdict::valid) << r.check.Summary();
+  EXPECT_EQ(nlohmann::json::parse(r.certificate)["ldi"], c["ldi"]);  // the checked text is this document
   EXPECT_EQ(parse_hex(c["parameter_set"]["max_curvature"]), r.set.max_curvature);  // exact round trip
   const Eigen::MatrixXd K = parse_matrix(c["controller"]["K"]);
   const Eigen::MatrixXd P = parse_matrix(c["lyapunov"]["P"]);
@@ -97,7 +99,6 @@ TEST(Certify, BadOptionsAreInputErrors) {
   o = {};
   o.max_curvature = 0.5;  // beyond the equilibrium limit
   EXPECT_THROW(certify(load("truck-dolly-trailer.yaml"), o), InputError);
-  EXPECT_EQ(hex_float(1.0), "0x1p+0");
 }
 
 }  // namespace

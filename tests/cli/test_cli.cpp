@@ -37,9 +37,9 @@ fs::path scratch() {
   return dir;
 }
 
-CliRun run(const std::string& args) {
+CliRun run(const std::string& args, const std::string& program = TRAILERCERT_CLI) {
   const fs::path out = scratch() / "stdout", err = scratch() / "stderr";
-  const std::string cmd = std::string(TRAILERCERT_CLI) + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
+  const std::string cmd = program + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
   const int status = std::system(cmd.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
 }
@@ -51,7 +51,8 @@ std::string write_vehicle(const std::string& name, const std::string& yaml) {
 }
 
 TEST(Cli, HelpOnEverySubcommand) {
-  for (const char* sub : {"", "model", "model info", "model equilibrium", "model linearize", "sdp", "sdp solve"}) {
+  for (const char* sub : {"", "model", "model info", "model equilibrium", "model linearize", "sdp", "sdp solve",
+                          "certify", "check"}) {
     const CliRun r = run(std::string(sub) + " --help");
     EXPECT_EQ(r.code, 0) << sub;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;
@@ -247,8 +248,10 @@ TEST(CliCertify, CertifiesTheDefaultTruckAndWritesBothFiles) {
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_TRUE(j["certified"].get<bool>());
-  EXPECT_FALSE(j["checked"].get<bool>());
+  EXPECT_TRUE(j["checked"].get<bool>());
   EXPECT_TRUE(fs::exists(out / "certificate.json"));
+  // The independent checker accepts what certify wrote, through both commands.
+  EXPECT_EQ(run("check " + (out / "certificate.json").string()).code, 0);
   const std::string html = slurp(out / "report.html");
   EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0U);
   EXPECT_NE(html.find("<svg"), std::string::npos);
@@ -271,6 +274,56 @@ TEST(CliCertify, BadInputExitsTwo) {
   const CliRun r = run("certify " + kTruck + " --max-curvature 0.5 --no-simulate");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("max_curvature"), std::string::npos) << r.err;
+}
+
+// ---- trailercert check ------------------------------------------------------------------------
+
+const std::string kExamples = TRAILERCERT_EXAMPLES_DIR;
+const std::string kBicycleCertificate = kExamples + "/bicycle-backward.json";
+
+std::string write_text(const std::string& name, const std::string& text) {
+  const fs::path p = scratch() / name;
+  std::ofstream(p, std::ios::binary) << text;
+  return p.string();
+}
+
+TEST(CliCheck, ExitCodesVerdictsOnStdoutDiagnosticsOnStderr) {
+  nlohmann::json doc = nlohmann::json::parse(slurp(kBicycleCertificate));
+  doc["decay_rate"] = "10";
+  const std::string invalid = write_text("invalid.json", doc.dump());
+  const std::string malformed = write_text("malformed.json", "{\"format\": ");
+  for (const std::string& program : {std::string(TRAILERCERT_CLI) + " check", std::string(TRAILERCERT_CHECK_CLI)}) {
+    CliRun r = run(kBicycleCertificate, program);
+    EXPECT_EQ(r.code, 0) << program << r.err;
+    EXPECT_EQ(r.out, "valid: " + kBicycleCertificate + "\n");
+    EXPECT_TRUE(r.err.empty());
+    r = run(kBicycleCertificate + " " + invalid, program);
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.out.find("invalid: " + invalid), std::string::npos);
+    EXPECT_NE(r.err.find("claim 'vertex-lmi' is false at vertex"), std::string::npos) << r.err;
+    r = run(invalid + " " + malformed, program);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("not valid JSON"), std::string::npos) << r.err;
+    EXPECT_EQ(run("/nonexistent.json", program).code, 2);
+    EXPECT_EQ(run("", program).code, 2);  // no file: usage error
+  }
+}
+
+TEST(CliCheck, JsonAndJunit) {
+  const std::string junit = (scratch() / "check.xml").string();
+  const CliRun r = run("check --json --junit " + junit + " " + kBicycleCertificate);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["valid"].get<bool>());
+  EXPECT_EQ(j["exit_code"], 0);
+  const nlohmann::json& c = j["certificates"][0];
+  for (const char* key : {"file", "verdict", "seconds", "vehicle", "direction", "states", "vertices", "boxes"}) {
+    EXPECT_TRUE(c.contains(key)) << key;
+  }
+  EXPECT_EQ(c["verdict"], "valid");
+  const std::string xml = slurp(junit);
+  EXPECT_NE(xml.find("<testsuite name=\"trailercert check\" tests=\"1\" failures=\"0\" errors=\"0\""), std::string::npos)
+      << xml;
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 // `trailercert certify VEHICLE.yaml`: prove the LDI, synthesize K and P, simulate, write
-// DIR/certificate.json and DIR/report.html.  Exit 0 certified, 1 not certified (no certificate
-// is written), 2 bad input.
+// DIR/certificate.json (only after the independent checker accepted it) and DIR/report.html.
+// Exit 0 certified, 1 not certified (no certificate is written), 2 bad input.
 #include <filesystem>
 #include <iostream>
 
@@ -8,10 +8,6 @@
 #include "trailercert/certify.hpp"
 #include "trailercert/models.hpp"
 #include "trailercert/report.hpp"
-
-#ifndef TRAILERCERT_VERSION
-#define TRAILERCERT_VERSION "unknown"
-#endif
 
 namespace trailercert::cli {
 namespace {
@@ -41,7 +37,7 @@ int run_certify(CertifyCommand& c) {
   std::cerr << r.ldi.Report();
   std::cerr << "timings [s]: global optimization " << r.seconds.optimization << ", interval proof "
             << r.seconds.interval_proof << ", LQ " << r.seconds.lq << ", SDP " << r.seconds.sdp << ", simulation "
-            << r.seconds.simulation << ", total " << r.seconds.total << '\n';
+            << r.seconds.simulation << ", check " << r.seconds.check << ", total " << r.seconds.total << '\n';
   const std::filesystem::path stale = std::filesystem::path(c.out) / "certificate.json";
   if (!r.certified) {
     // No certificate may survive a run that did not certify (e.g. from an earlier run in DIR).
@@ -54,10 +50,10 @@ int run_certify(CertifyCommand& c) {
   const std::string certificate = (std::filesystem::path(c.out) / "certificate.json").string();
   const std::string html = (std::filesystem::path(c.out) / "report.html").string();
   write_report(r, html);  // the certificate last: it exists only if everything before succeeded
-  report::write_file_atomically(certificate, certificate_json(r, TRAILERCERT_VERSION).dump(1) + "\n");
+  report::write_file_atomically(certificate, r.certificate);  // the text the checker accepted
   if (c.json) {
     print_json({{"certified", true},
-                {"checked", false},
+                {"checked", true},
                 {"certificate", certificate},
                 {"report", html},
                 {"decay_rate", r.decay_rate},
@@ -71,9 +67,9 @@ int run_certify(CertifyCommand& c) {
                 {"seconds", r.seconds.total},
                 {"timings", {{"global_optimization", r.seconds.optimization}, {"interval_proof", r.seconds.interval_proof},
                              {"lq", r.seconds.lq}, {"sdp", r.seconds.sdp}, {"margins", r.seconds.margins},
-                             {"simulation", r.seconds.simulation}}}});
+                             {"simulation", r.seconds.simulation}, {"check", r.seconds.check}}}});
   } else {
-    std::cout << "certified (unchecked): " << vehicle.name << " " << c.direction << ", decay rate " << r.decay_rate
+    std::cout << "certified and checked: " << vehicle.name << " " << c.direction << ", decay rate " << r.decay_rate
               << ", " << r.ldi.vertices.size() << " LDI vertices\n  K = " << r.K << "\n  closed loop on the figure eight: "
               << (r.run.distance.empty() ? "not simulated" : sim::to_string(r.run.end)) << "; Monte Carlo "
               << r.monte_carlo.runs << " runs, V grew in " << r.monte_carlo.V_grew << ", left the domain in "

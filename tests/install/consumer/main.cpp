@@ -4,6 +4,7 @@
 
 #include <trailercert/models.hpp>
 #include <trailercert/certify.hpp>
+#include <trailercert/check.hpp>
 #include <trailercert/sdp.hpp>
 
 int main() {
@@ -26,5 +27,9 @@ int main() {
   options.simulate = false;
   const trailercert::CertifyResult c = trailercert::certify(trailercert::load_vehicle(VEHICLES_DIR "/bicycle.yaml"), options);
   std::printf("certify bicycle: %s\n", c.certified ? "certified" : c.reason.c_str());
-  return std::abs(limit - expected) < 1e-12 && sdp_ok && c.certified ? 0 : 1;
+  // The independent checker from the installed package, on that certificate.
+  const trailercert::check::Result checked = trailercert::check::check_certificate(c.certificate, "bicycle");
+  std::printf("check: %s\n", checked.Summary().c_str());
+  const bool check_ok = checked.verdict == trailercert::check::Verdict::valid;
+  return std::abs(limit - expected) < 1e-12 && sdp_ok && c.certified && check_ok ? 0 : 1;
 }

@@ -9,6 +9,10 @@
 
 #include "trailercert/lq.hpp"
 
+#ifndef TRAILERCERT_VERSION
+#define TRAILERCERT_VERSION "unknown"
+#endif
+
 namespace trailercert {
 namespace {
 
@@ -20,6 +24,13 @@ double min_eigenvalue(const Eigen::MatrixXd& M) {
 }
 
 double abs_sum(const Eigen::MatrixXd& M) { return M.cwiseAbs().sum(); }
+
+// An enclosure of the sum of |M_ij| whose upper end is never below the exact sum.
+Interval abs_sum_upper(const Eigen::MatrixXd& M) {
+  Interval s(0.0);
+  for (Eigen::Index k = 0; k < M.size(); ++k) s = s + Interval(std::abs(M.data()[k]));
+  return s;
+}
 
 // The initial error of the closed-loop demonstration, like Paper C's: a lateral offset and a
 // heading error, joint angles at their nominal values.
@@ -146,9 +157,11 @@ CertifyResult certify(const VehicleGeometry& vehicle, const CertifyOptions& opti
   r.smallest_vertex_eigenvalue = smallest;
   r.margin_vertices = 0.5 * smallest;
   // ||dM||_2 <= 2 ||P||_2 (||dA||_2 + ||dB||_2 ||K||_2), each norm bounded by its entry sum.
-  // Rounded up by a relative 1e-12 so that its exact recomputation cannot exceed the record.
-  r.perturbation_bound = (1.0 + 1e-12) * 2.0 * abs_sum(r.P) *
-                         (abs_sum(r.ldi.fixed_radius_A) + abs_sum(r.ldi.fixed_radius_B) * abs_sum(r.K));
+  // In outward-rounded intervals, so that the exact recomputation can never exceed the record
+  // (a relative allowance is not enough when the radii are subnormal).
+  r.perturbation_bound = (Interval(2.0) * abs_sum_upper(r.P) *
+                          (abs_sum_upper(r.ldi.fixed_radius_A) + abs_sum_upper(r.ldi.fixed_radius_B) * abs_sum_upper(r.K)))
+                             .hi();
   // The eigenvalues in double are accurate to about 1e-16 ||M||; demand far more than that, with
   // ||M|| <= 2 ||P|| (||A|| + ||B|| ||K|| + eps) bounded by entry sums over the vertices.
   double vertex_scale = 0.0;
@@ -187,8 +200,26 @@ CertifyResult certify(const VehicleGeometry& vehicle, const CertifyOptions& opti
     r.monte_carlo = sim::monte_carlo(vehicle, r.reference, K, r.P, level, options.monte_carlo_runs, options.seed, sim_options);
     r.seconds.simulation = since(t0);
   }
+
+  // 6. The independent checker decides: the certificate exists only if it accepts it.
+  if (r.certified) {
+    t0 = Clock::now();
+    r.seconds.total = since(t_start);
+    std::string text = certificate_json(r, tool_version()).dump(1) + "\n";
+    r.check = check::check_certificate(text, "<the certificate of this run>");
+    r.seconds.check = since(t0);
+    if (r.check.verdict == check::Verdict::valid) {
+      r.certificate = std::move(text);
+    } else {
+      r.certified = false;
+      r.reason = "the independent checker rejected the certificate: claim '" + r.check.claim + "' at " + r.check.where +
+                 ": " + r.check.detail;
+    }
+  }
   r.seconds.total = since(t_start);
   return r;
 }
+
+const char* tool_version() { return TRAILERCERT_VERSION; }
 
 }  // namespace trailercert

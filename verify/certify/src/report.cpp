@@ -24,7 +24,7 @@ std::string matrix_text(const Eigen::MatrixXd& M) {
 void write_report(const CertifyResult& r, const std::string& path) {
   const std::string direction = r.set.direction > 0 ? "forward" : "backward";
   rp::HtmlDocument doc("trailercert: " + r.vehicle.name + " (" + direction + ")");
-  doc.status_banner(r.certified ? "certified (unchecked until the independent checker runs): V = x'Px decreases at rate >= " +
+  doc.status_banner(r.certified ? "certified and checked: V = x'Px decreases at rate >= " +
                                       rp::format_number(r.decay_rate) + " per metre on the whole proved LDI"
                                 : "not certified: " + r.reason,
                     r.certified);

@@ -23,55 +23,9 @@ std::vector<double> entries_at(const VehicleGeometry& vehicle, const ParameterSe
   return error_jacobian_entries(vehicle, set.direction, nominal_at(vehicle, p));
 }
 
-std::vector<Interval> entries_on(const VehicleGeometry& vehicle, const ParameterSet& set, const Box& box) {
-  std::vector<Interval> p;
-  p.reserve(box.lo.size());
-  for (std::size_t i = 0; i < box.lo.size(); ++i) p.emplace_back(box.lo[i], box.hi[i]);
-  return error_jacobian_entries(vehicle, set.direction, nominal_at(vehicle, p));
-}
-
-// The entries and their gradients with respect to the parameters, enclosed over the box:
-// nested duals (outer: the error state and input, inner: the parameters) over intervals.
-std::vector<Dual<Interval>> entries_with_gradient_on(const VehicleGeometry& vehicle, const ParameterSet& set,
-                                                     const Box& box) {
-  std::vector<Dual<Interval>> p;
-  p.reserve(box.lo.size());
-  for (std::size_t i = 0; i < box.lo.size(); ++i) {
-    p.push_back(Dual<Interval>::variable(Interval(box.lo[i], box.hi[i]), i, box.lo.size()));
-  }
-  return error_jacobian_entries(vehicle, set.direction, nominal_at(vehicle, p));
-}
-
-Interval intersect(const Interval& a, const Interval& b) {
-  const double lo = std::max(a.lo(), b.lo()), hi = std::min(a.hi(), b.hi());
-  // Two enclosures of the same value always meet: disjoint ones are a bug, never ignored.
-  if (!(lo <= hi)) throw std::logic_error("ldi: disjoint enclosures of one entry (an unsound interval operation)");
-  return Interval(lo, hi);
-}
-
-// The mean-value form J(c) + sum_i dJ/dp_i(X) (X_i - c_i) of every entry, intersected with the
-// natural enclosure `natural`; `graded` receives the gradient enclosures.
-void mean_value_refine(const VehicleGeometry& vehicle, const ParameterSet& set, const Box& box,
-                       std::vector<Interval>& natural, std::vector<Dual<Interval>>& graded) {
-  const std::size_t dim = box.lo.size();
-  graded = entries_with_gradient_on(vehicle, set, box);
-  Box point{box.lo, box.lo};
-  for (std::size_t i = 0; i < dim; ++i) point.lo[i] = point.hi[i] = box.lo[i] + 0.5 * (box.hi[i] - box.lo[i]);
-  const std::vector<Interval> at_centre = entries_on(vehicle, set, point);
-  for (std::size_t k = 0; k < natural.size(); ++k) {
-    Interval mv = at_centre[k];
-    for (std::size_t i = 0; i < dim; ++i) {
-      mv = mv + graded[k].derivative(i) * (Interval(box.lo[i], box.hi[i]) - Interval(point.lo[i]));  // X_i - c_i, rounded outwards
-    }
-    natural[k] = intersect(natural[k], mv);
-  }
-}
-
+// The enclosure rule shared with the certificate checker (models/parameter_set.hpp).
 std::vector<Interval> enclose(const VehicleGeometry& vehicle, const ParameterSet& set, const Box& box) {
-  std::vector<Interval> e = entries_on(vehicle, set, box);
-  std::vector<Dual<Interval>> graded;
-  mean_value_refine(vehicle, set, box, e, graded);
-  return e;
+  return jacobian_enclosure(vehicle, set.direction, box.lo, box.hi);
 }
 
 // Minimizes sign * entry e over the box: DIRECT-L over the dimensions of positive width, then a
@@ -237,7 +191,7 @@ Proof prove_entry_bounds(const VehicleGeometry& vehicle, const ParameterSet& set
     proof.max_depth = std::max(proof.max_depth, depth);
     // Natural interval extension first; for entries it cannot prove, the mean-value form
     // J(c) + sum_i dJ/dp_i(X) (X_i - c_i), whose overestimation shrinks quadratically.
-    std::vector<Interval> enclosure = entries_on(vehicle, set, box);
+    std::vector<Interval> enclosure = natural_jacobian_enclosure(vehicle, set.direction, box.lo, box.hi);
     std::vector<double> centre(dim);
     for (std::size_t i = 0; i < dim; ++i) centre[i] = box.lo[i] + 0.5 * (box.hi[i] - box.lo[i]);
     auto fits = [&](std::size_t e) { return enclosure[e].lo() >= lower[e] && enclosure[e].hi() <= upper[e]; };
@@ -245,7 +199,7 @@ Proof prove_entry_bounds(const VehicleGeometry& vehicle, const ParameterSet& set
     std::vector<Dual<Interval>> graded;
     for (std::size_t e = 0; e < num_entries; ++e) {
       if (fits(e)) continue;
-      if (graded.empty()) mean_value_refine(vehicle, set, box, enclosure, graded);
+      if (graded.empty()) enclosure = jacobian_enclosure(vehicle, set.direction, box.lo, box.hi, &graded);
       if (!fits(e)) {
         pending = static_cast<std::ptrdiff_t>(e);
         break;
@@ -336,7 +290,7 @@ ProvedLdi build_ldi(const VehicleGeometry& vehicle, const ParameterSet& set, con
 
   const auto t0 = Clock::now();
   const Box root{set.lower(), set.upper()};
-  const std::vector<Interval> whole = entries_on(vehicle, set, root);
+  const std::vector<Interval> whole = natural_jacobian_enclosure(vehicle, set.direction, root.lo, root.hi);
   const std::vector<double> straight = entries_at(vehicle, set, std::vector<double>(root.lo.size(), 0.0));
   std::vector<double> lower(whole.size()), upper(whole.size());
   for (std::size_t e = 0; e < whole.size(); ++e) {

@@ -36,15 +36,19 @@ class Dual {
     return Dual(std::move(new_value), std::move(g));
   }
 
-  friend Dual operator+(const Dual& a, const Dual& b) { return combine(a, b, a.value_ + b.value_, T(1.0), T(1.0)); }
-  friend Dual operator-(const Dual& a, const Dual& b) { return combine(a, b, a.value_ - b.value_, T(1.0), T(-1.0)); }
+  friend Dual operator+(const Dual& a, const Dual& b) { return add(a, b, a.value_ + b.value_, false); }
+  friend Dual operator-(const Dual& a, const Dual& b) { return add(a, b, a.value_ - b.value_, true); }
   friend Dual operator*(const Dual& a, const Dual& b) { return combine(a, b, a.value_ * b.value_, b.value_, a.value_); }
   friend Dual operator/(const Dual& a, const Dual& b) {
     const T q = a.value_ / b.value_;
     // (a/b)' = a'/b - (a/b) b'/b
     return combine(a, b, q, T(1.0) / b.value_, -q / b.value_);
   }
-  friend Dual operator-(const Dual& a) { return a.chain(-a.value_, T(-1.0)); }
+  friend Dual operator-(const Dual& a) {
+    std::vector<T> g(a.gradient_.size());
+    for (std::size_t i = 0; i < g.size(); ++i) g[i] = -a.gradient_[i];
+    return Dual(-a.value_, std::move(g));
+  }
   Dual& operator+=(const Dual& b) { return *this = *this + b; }
   Dual& operator-=(const Dual& b) { return *this = *this - b; }
   Dual& operator*=(const Dual& b) { return *this = *this * b; }
@@ -76,6 +80,23 @@ class Dual {
   }
 
  private:
+  // value with gradient a' + b' or a' - b' (no products: exact in any T that negates exactly).
+  static Dual add(const Dual& a, const Dual& b, T value, bool subtract) {
+    const Dual& longer = a.gradient_.size() >= b.gradient_.size() ? a : b;
+    std::vector<T> g(longer.gradient_.size());
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      const bool in_a = i < a.gradient_.size(), in_b = i < b.gradient_.size();
+      if (in_a && in_b) {
+        g[i] = subtract ? a.gradient_[i] - b.gradient_[i] : a.gradient_[i] + b.gradient_[i];
+      } else if (in_a) {
+        g[i] = a.gradient_[i];
+      } else {
+        g[i] = subtract ? -b.gradient_[i] : b.gradient_[i];
+      }
+    }
+    return Dual(std::move(value), std::move(g));
+  }
+
   // value with gradient da * a' + db * b'; a constant operand contributes nothing.
   static Dual combine(const Dual& a, const Dual& b, T value, const T& da, const T& db) {
     const std::size_t n = a.gradient_.size() > b.gradient_.size() ? a.gradient_.size() : b.gradient_.size();

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "trailercert/models/dual.hpp"
+#include "trailercert/models/interval.hpp"
 #include "trailercert/models/path_error.hpp"
 
 namespace trailercert {
@@ -97,6 +98,20 @@ std::vector<T> error_jacobian_entries(const VehicleGeometry& vehicle, int direct
   for (std::size_t r = 0; r < nx; ++r) entries.push_back(rates(static_cast<Eigen::Index>(r)).derivative(nx));
   return entries;
 }
+
+// Enclosures of every entry of error_jacobian_entries over the parameter box [lo, hi], the one
+// evaluation rule that the LDI prover and the certificate checker share:
+//   natural:     the interval extension of error_jacobian_entries<Interval> on the box;
+//   mean-value:  J(c) + sum_i dJ/dp_i(X) (X_i - c_i) with c_i = lo_i + 0.5 (hi_i - lo_i) in
+//                double, J(c) enclosed in intervals, X_i - c_i rounded outwards;
+//   result:      natural intersected with mean-value (both contain the range, so they meet;
+//                disjoint enclosures would be an unsound operation and throw std::logic_error).
+// `gradients` (when given) receives the enclosures of dJ/dp over the box.
+std::vector<Interval> natural_jacobian_enclosure(const VehicleGeometry& vehicle, int direction,
+                                                 const std::vector<double>& lo, const std::vector<double>& hi);
+std::vector<Interval> jacobian_enclosure(const VehicleGeometry& vehicle, int direction, const std::vector<double>& lo,
+                                         const std::vector<double>& hi,
+                                         std::vector<Dual<Interval>>* gradients = nullptr);
 
 // "A[i][j]" or "B[i][0]" for entry index e of error_jacobian_entries (0-based indices).
 std::string jacobian_entry_name(std::size_t num_states, std::size_t e);

@@ -12,8 +12,9 @@
 // The certificate's claims (docs/certificate-format.md): for every (A, B) in the proved LDI
 // (every vertex, every fixed entry within its radius), with A_cl = A + B K,
 //   P - margin_P I  > 0    and    -(A_cl' P + P A_cl + 2 eps P) - margin_v I > 0,
-// where margin_v exceeds the worst change the fixed entries' radii can make.  Until the
-// independent checker exists, the certificate says "checked": false.
+// where margin_v exceeds the worst change the fixed entries' radii can make.  certify() hands
+// the certificate text to the independent checker (trailercert::check) and keeps it only when
+// the checker accepts it: `certified` means certified and checked.
 #pragma once
 
 #include <cstdint>
@@ -23,6 +24,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "trailercert/check.hpp"
 #include "trailercert/ldi.hpp"
 #include "trailercert/lmi.hpp"
 #include "trailercert/simulate.hpp"
@@ -48,7 +50,8 @@ struct CertifyOptions {
 };
 
 struct CertifyTimings {
-  double optimization = 0.0, interval_proof = 0.0, lq = 0.0, sdp = 0.0, margins = 0.0, simulation = 0.0, total = 0.0;
+  double optimization = 0.0, interval_proof = 0.0, lq = 0.0, sdp = 0.0, margins = 0.0, simulation = 0.0, check = 0.0,
+         total = 0.0;
 };
 
 struct CertifyResult {
@@ -70,6 +73,9 @@ struct CertifyResult {
   ParameterSet reference_extent;
   sim::ClosedLoopRun run, open_loop_run;
   sim::MonteCarlo monte_carlo;
+  // The certificate text (empty unless certified) and the independent checker's verdict on it.
+  std::string certificate;
+  check::Result check;
   CertifyTimings seconds;
 };
 
@@ -77,10 +83,10 @@ struct CertifyResult {
 // certified = false (and reason) when no certificate exists for them.
 CertifyResult certify(const VehicleGeometry& vehicle, const CertifyOptions& options);
 
-// The certificate document (format trailercert-certificate v1).
+// The certificate document (format trailercert-certificate v1, docs/certificate-format.md).
 nlohmann::json certificate_json(const CertifyResult& result, const std::string& tool_version);
-// A double written so that it round-trips exactly: a C99 hex float string, e.g. "0x1.4p+2".
-std::string hex_float(double value);
+// The version certify() writes into its certificates' "tool" section.
+const char* tool_version();
 
 void write_report(const CertifyResult& result, const std::string& path);
 

@@ -39,6 +39,8 @@
 #include <string_view>
 #include <vector>
 
+#include "trailercert/certificate_format.hpp"
+
 namespace trailercert::report {
 
 // ---- line plots ---------------------------------------------------------------------------------
@@ -130,10 +132,9 @@ class HtmlDocument {
 // newline and carriage return (not allowed in XML) become '?'.
 std::string escape_html(std::string_view text);
 
-// Writes a temporary file in the same directory, flushes it to disk and renames it over `path`,
-// so readers see either the old or the new contents, never a half-written file.  On failure throws
-// std::runtime_error naming `path` and the errno text, and removes the temporary file.
-void write_file_atomically(const std::string& path, const std::string& contents);
+// Writes a temporary file, then renames it over `path` (certificate_format.hpp; one implementation
+// for certificates and reports).
+using certificate::write_file_atomically;
 
 // Shortest form with at most `significant` (clamped to 1..17) significant digits, locale-
 // independent: 0.125, 1e-6, 1.5e7, -3; never "-0".  Non-finite values give "NaN", "Inf", "-Inf".

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Regenerates the shipped example certificates: one per shipped vehicle (the default truck in both
+# directions), each written by `trailercert certify` only after the independent checker accepted
+# it, then checked once more from the file.  Usage (from the repository root, after a build):
+#   bash certificates/examples/regenerate.sh [path/to/trailercert]
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+tc=${1:-build/tools/trailercert}
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+certify() {  # VEHICLE DIRECTION NAME
+  "$tc" certify "models/vehicles/$1.yaml" --direction "$2" --monte-carlo 20 --seed 1 --out "$out/$3" >/dev/null 2>&1
+  cp "$out/$3/certificate.json" "certificates/examples/$3.json"
+  echo "certificates/examples/$3.json"
+}
+certify truck-dolly-trailer backward truck-dolly-trailer-backward
+certify truck-dolly-trailer forward truck-dolly-trailer-forward
+certify car-offaxle-trailer backward car-offaxle-trailer-backward
+certify bicycle backward bicycle-backward
+"$tc" check certificates/examples/*.json

@@ -1,0 +1,25 @@
+trailercert_add_test(test_exact
+  SOURCES test_exact.cpp
+  LIBS trailercert::check trailercert_deps::gmpxx
+  LABELS fast)
+# The private arithmetic of the checker is tested directly.
+target_include_directories(test_exact PRIVATE ${PROJECT_SOURCE_DIR}/certificates/check/src)
+
+trailercert_add_test(test_check
+  SOURCES test_check.cpp
+  LIBS trailercert::check nlohmann_json::nlohmann_json
+  LABELS fast)
+target_compile_definitions(test_check PRIVATE
+  TRAILERCERT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/certificates/examples")
+
+# The checker is independent: its standalone binary links nothing of synthesis or verify, no
+# NLopt, no Ipopt, no CHOLMOD (shared libraries by ldd, our static ones by their symbols).
+add_test(NAME CheckerIndependence.LinksOnlyFormatModelsAndGmp
+  COMMAND sh -c "ldd \"$1\" | grep -E 'nlopt|ipopt|cholmod|suitesparse' && exit 1; nm -C \"$1\" | grep -E 'trailercert::(sdp|lmi|lq|ldi|sim|report)::|trailercert::certify\\(|trailercert::certificate_json' && exit 1; exit 0" sh $<TARGET_FILE:trailercert-check>)
+set_tests_properties(CheckerIndependence.LinksOnlyFormatModelsAndGmp PROPERTIES LABELS "fast;cli")
+
+# Every shipped example certificate passes `trailercert check` (the CI step users copy).
+file(GLOB TRAILERCERT_EXAMPLE_CERTIFICATES ${PROJECT_SOURCE_DIR}/certificates/examples/*.json)
+add_test(NAME ShippedCertificates.CheckedByTheCli
+  COMMAND $<TARGET_FILE:trailercert> check ${TRAILERCERT_EXAMPLE_CERTIFICATES})
+set_tests_properties(ShippedCertificates.CheckedByTheCli PROPERTIES LABELS "cli")
