@@ -16,6 +16,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev     # tests and benchmarks
   clang libclang-rt-14-dev                       # libFuzzer target of the certificate checker
   coinor-csdp sdpa libopenblas0 python3 time     # SDP peers and the benchmark driver
+  python3-jsonschema                             # the certificate schema test
 )
 
 missing=()

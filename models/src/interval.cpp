@@ -1,8 +1,6 @@
 #include "trailercert/models/interval.hpp"
 
 #include <array>
-#include <bit>
-#include <cstdint>
 #include <ostream>
 
 namespace trailercert {
@@ -11,16 +9,8 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kLibmUlps = 4;
 
-// One ulp outwards: encloses a correctly rounded (round-to-nearest) elementary operation.  The
-// same as std::nextafter(x, +-inf), on the bit pattern (the hot path of every interval proof):
-// IEEE 754 doubles of one sign are ordered like their bit patterns.
-double up(double x) {
-  if (std::isnan(x) || x == kInf) return x;
-  if (x == 0.0) return std::numeric_limits<double>::denorm_min();
-  const auto bits = std::bit_cast<std::uint64_t>(x);
-  return std::bit_cast<double>(x > 0.0 ? bits + 1 : bits - 1);
-}
-double down(double x) { return -up(-x); }
+using interval_detail::down;
+using interval_detail::up;
 
 double down_n(double x, int n) {
   for (int i = 0; i < n; ++i) x = down(x);
@@ -31,8 +21,6 @@ double up_n(double x, int n) {
   return x;
 }
 
-// 0 * inf occurs only for unbounded operands; the product of a zero bound is zero then.
-double mul_or_zero(double a, double b) { return (a == 0.0 || b == 0.0) ? 0.0 : a * b; }
 
 // Range of sin (phase = 1) or cos (phase = 0) over x.  Extrema of cos lie at k*pi, those of sin
 // at pi/2 + k*pi.  A candidate extremum counts as inside when its enclosure meets x.
@@ -68,33 +56,6 @@ Interval& Interval::operator-=(const Interval& b) { return *this = *this - b; }
 Interval& Interval::operator*=(const Interval& b) { return *this = *this * b; }
 Interval& Interval::operator/=(const Interval& b) { return *this = *this / b; }
 
-Interval operator+(const Interval& a, const Interval& b) {
-  return Interval(down(a.lo() + b.lo()), up(a.hi() + b.hi()));
-}
-
-Interval operator-(const Interval& a, const Interval& b) {
-  return Interval(down(a.lo() - b.hi()), up(a.hi() - b.lo()));
-}
-
-Interval operator-(const Interval& a) { return Interval(-a.hi(), -a.lo()); }
-
-Interval operator*(const Interval& a, const Interval& b) {
-  // Fast paths, common in the duals of the models: an exact zero (0 * anything is 0 here, as in
-  // mul_or_zero), a factor of +-1, and a product of two points, which needs no widening when it is exact (this
-  // keeps point intervals of 0 and 1 exact).
-  const bool a_point = a.lo() == a.hi(), b_point = b.lo() == b.hi();
-  if ((a_point && a.lo() == 0.0) || (b_point && b.lo() == 0.0)) return Interval(0.0);
-  if (a_point && (a.lo() == 1.0 || a.lo() == -1.0)) return a.lo() > 0.0 ? b : -b;  // exact
-  if (b_point && (b.lo() == 1.0 || b.lo() == -1.0)) return b.lo() > 0.0 ? a : -a;
-  if (a_point && b_point) {
-    const double p = a.lo() * b.lo();
-    return std::fma(a.lo(), b.lo(), -p) == 0.0 ? Interval(p) : Interval(down(p), up(p));
-  }
-  const std::array<double, 4> p = {mul_or_zero(a.lo(), b.lo()), mul_or_zero(a.lo(), b.hi()),
-                                   mul_or_zero(a.hi(), b.lo()), mul_or_zero(a.hi(), b.hi())};
-  const auto [mn, mx] = std::minmax_element(p.begin(), p.end());
-  return Interval(down(*mn), up(*mx));
-}
 
 Interval operator/(const Interval& a, const Interval& b) {
   if (b.lo() <= 0.0 && b.hi() >= 0.0) return Interval::entire();

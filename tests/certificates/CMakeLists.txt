@@ -23,3 +23,9 @@ file(GLOB TRAILERCERT_EXAMPLE_CERTIFICATES ${PROJECT_SOURCE_DIR}/certificates/ex
 add_test(NAME ShippedCertificates.CheckedByTheCli
   COMMAND $<TARGET_FILE:trailercert> check ${TRAILERCERT_EXAMPLE_CERTIFICATES})
 set_tests_properties(ShippedCertificates.CheckedByTheCli PROPERTIES LABELS "cli")
+
+# The JSON Schema agrees with the shipped certificates (Debian's python3-jsonschema).
+add_test(NAME CertificateSchema.ValidatesTheShippedCertificates
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/validate_schema.py
+          ${PROJECT_SOURCE_DIR}/docs/certificate.schema.json ${PROJECT_SOURCE_DIR}/certificates/examples)
+set_tests_properties(CertificateSchema.ValidatesTheShippedCertificates PROPERTIES LABELS "fast")

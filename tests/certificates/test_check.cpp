@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -234,6 +235,13 @@ TEST(CheckMutations, VersionsAndIdentity) {
   EXPECT_EQ(r.verdict, Verdict::malformed);
   r = mutate([](json& d) { d["format"] = "other"; });
   EXPECT_EQ(r.verdict, Verdict::malformed);
+  // Versions that would wrap around in a narrower integer type are not version 1.
+  for (const json& v : {json(4294967297LL), json(-4294967295LL), json(-1), json(1.0)}) {
+    r = mutate([&](json& d) { d["format_version"] = v; });
+    EXPECT_EQ(r.verdict, Verdict::malformed) << v.dump();
+    r = mutate([&](json& d) { d["model"]["version"] = v; });
+    EXPECT_EQ(r.verdict, Verdict::malformed) << v.dump();
+  }
   r = mutate([](json& d) { d["tool"] = "anything"; });  // informational
   EXPECT_EQ(r.verdict, Verdict::valid);
 }
@@ -275,6 +283,34 @@ TEST(CheckMalformed, WrongTypesNamesTheField) {
     EXPECT_EQ(r.verdict, Verdict::malformed) << s;
     EXPECT_EQ(r.where, "decay_rate") << s;
   }
+}
+
+TEST(CheckMalformed, ExtremeDoublesAreDecidedNotCrashedOn) {
+  const std::string max = hex(std::numeric_limits<double>::max());
+  Result r = mutate([&](json& d) { d["vehicle"]["truck"]["wheelbase"] = max; });
+  EXPECT_EQ(r.verdict, Verdict::valid);  // the wheelbase does not enter the claims (see above)
+  r = mutate([&](json& d) { d["vehicle"]["truck"]["wheelbase"] = "-" + max; });
+  EXPECT_EQ(r.verdict, Verdict::malformed);
+  r = mutate([&](json& d) { d["ldi"]["proof"]["boxes"][0]["lo"][0] = "-" + max; });
+  EXPECT_EQ(r.claim, "coverage");
+  r = mutate([&](json& d) { d["margins"]["perturbation_bound"] = max; });
+  EXPECT_EQ(r.claim, "perturbation");
+  EXPECT_NE(r.detail.find("1.7976931348623157e+308"), std::string::npos) << r.detail;
+  r = mutate([&](json& d) { d["ldi"]["fixed_radius"]["A"][1][1] = max; });
+  EXPECT_EQ(r.claim, "perturbation");
+}
+
+TEST(CheckMalformed, InvalidUtf8StillGivesPrintableReports) {
+  for (const std::string& text : {std::string("\xff\xfe{}"), std::string("{\"format\": \"\xc3\x28\"}"),
+                                  std::string("{\"a\":\x01}")}) {
+    const Result r = check_certificate(text, "bad\xffname.json");
+    EXPECT_EQ(r.verdict, Verdict::malformed);
+    EXPECT_NO_THROW((void)to_json({r}).dump());
+    EXPECT_EQ(to_junit({r}).find('\xff'), std::string::npos);
+  }
+  Result r = mutate([](json& d) { d["vehicle"]["name"] = "Lastbil \xc3\xb6"; });  // valid UTF-8 is kept
+  EXPECT_EQ(r.verdict, Verdict::valid);
+  EXPECT_EQ(r.vehicle, "Lastbil \xc3\xb6");
 }
 
 TEST(CheckMalformed, HugeNumbersDeepNestingAndDuplicateKeys) {

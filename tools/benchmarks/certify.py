@@ -2,7 +2,7 @@
 """End-to-end benchmark of `trailercert certify` on the default vehicle, pinned to one core.
 
 Writes docs/benchmarks/certify.md with the split between global optimization (NLopt), the
-interval proof, LQ, the SDP and the simulation, median of --repeat runs per direction.
+interval proof, LQ, the SDP, the simulation and the independent check, median of --repeat runs per direction.
 Usage: python3 tools/benchmarks/certify.py --build build [--repeat 5]
 """
 import argparse, json, os, statistics, subprocess, tempfile, time
@@ -15,7 +15,7 @@ a = ap.parse_args()
 cli = os.path.join(a.build, "tools", "trailercert")
 vehicle = "models/vehicles/truck-dolly-trailer.yaml"
 env = dict(os.environ, OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1")
-keys = ["global_optimization", "interval_proof", "lq", "sdp", "margins", "simulation"]
+keys = ["global_optimization", "interval_proof", "lq", "sdp", "margins", "simulation", "check"]
 rows = []
 for direction in ["backward", "forward"]:
     for simulate in [True, False]:
@@ -40,7 +40,7 @@ with open(a.out + ".tmp", "w") as f:
             "(one core via taskset, medians of %d runs, seconds).\n"
             "Target: under 1 s end to end on one core.\n\n" % (a.repeat, a.repeat))
     head = ["direction", "simulation", "whole process", "global opt.", "interval proof", "LQ", "SDP", "margins",
-            "simulation", "vertices", "proof boxes"]
+            "simulation", "check", "vertices", "proof boxes"]
     f.write("| " + " | ".join(head) + " |\n|" + "---|" * len(head) + "\n")
     for r in rows:
         f.write("| " + " | ".join(r) + " |\n")

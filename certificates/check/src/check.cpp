@@ -88,9 +88,14 @@ void matrix_at(const json& v, const std::string& path, std::size_t rows, std::si
   }
 }
 
+// A small non-negative integer (a version): anything else, including values that would wrap
+// around in a narrower type, is malformed.
 int integer_at(const json& v, const std::string& path) {
   if (!v.is_number_integer()) throw FormatError(path, std::string("must be an integer, not ") + v.type_name());
-  return v.get<int>();
+  if (!v.is_number_unsigned() || v.get<std::uint64_t>() > 1000000) {
+    throw FormatError(path, v.dump() + " is not a version number (an integer from 0 to 1000000)");
+  }
+  return static_cast<int>(v.get<std::uint64_t>());
 }
 
 struct Box {
@@ -483,11 +488,39 @@ std::optional<ClaimFailure> check_enclosure(const Claims& c, const Span& span) {
 
 }  // namespace
 
+namespace {
+
+// Text that came from the certificate (names, parser messages quoting its bytes) as valid UTF-8
+// without control characters, so that every report (text, JSON, JUnit XML) can carry it.
+std::string printable(const std::string& s) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    const std::size_t length = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    bool ok = length > 0 && i + length <= s.size() && !(c >= 0xC0 && c <= 0xC1) && c <= 0xF4;
+    for (std::size_t k = 1; ok && k < length; ++k) ok = (static_cast<unsigned char>(s[i + k]) >> 6) == 0x2;
+    if (ok && length == 1 && (c < 0x20 || c == 0x7F)) ok = false;
+    if (ok) {
+      out.append(s, i, length);
+      i += length;
+    } else {
+      out += '?';
+      ++i;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 Result check_certificate(std::string_view text, const std::string& source) {
   const auto t0 = std::chrono::steady_clock::now();
   Result r;
-  r.source = source;
+  r.source = printable(source);
   auto finish = [&](Result& out) -> Result {
+    out.where = printable(out.where);
+    out.detail = printable(out.detail);
+    out.vehicle = printable(out.vehicle);
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return out;
   };
@@ -535,7 +568,7 @@ Result check_certificate_file(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) {
     Result r;
-    r.source = file.string();
+    r.source = printable(file.string());
     r.claim = "format";
     r.where = "<file>";
     r.detail = "cannot open the file for reading";
@@ -545,7 +578,7 @@ Result check_certificate_file(const std::filesystem::path& file) {
   text << in.rdbuf();
   if (in.bad()) {
     Result r;
-    r.source = file.string();
+    r.source = printable(file.string());
     r.claim = "format";
     r.where = "<file>";
     r.detail = "read error";

@@ -107,8 +107,12 @@ double round_up(const mpq_class& q) {
   if (q > mpq_class(DBL_MAX)) return inf;
   if (q < mpq_class(-DBL_MAX)) return -DBL_MAX;
   double d = q.get_d();  // truncates towards zero: within an ulp or two of q
-  while (mpq_class(d) < q) d = std::nextafter(d, inf);
-  for (double below = std::nextafter(d, -inf); mpq_class(below) >= q; below = std::nextafter(d, -inf)) d = below;
+  while (mpq_class(d) < q) d = std::nextafter(d, inf);  // stays finite: q <= DBL_MAX
+  // Step down while the double below is still >= q; never to -inf (GMP has no infinities).
+  for (double below = std::nextafter(d, -inf); std::isfinite(below) && mpq_class(below) >= q;
+       below = std::nextafter(d, -inf)) {
+    d = below;
+  }
   return d;
 }
 

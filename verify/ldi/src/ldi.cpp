@@ -395,7 +395,8 @@ ProvedLdi build_ldi(const VehicleGeometry& vehicle, const ParameterSet& set, con
   }
 
 
-  // Vertices: fixed entries at the double nearest their centre; varying ones at lo or hi.
+  // Vertices: fixed entries at their value on the straight path (radius: the distance to their
+  // proved hull, rounded up); varying ones at lo or hi.
   Eigen::MatrixXd A0(nx, nx), B0(nx, 1);
   ldi.fixed_radius_A = Eigen::MatrixXd::Zero(nx, nx);
   ldi.fixed_radius_B = Eigen::MatrixXd::Zero(nx, 1);

@@ -8,7 +8,7 @@
 // Exact numbers.  Every value a certificate's claims depend on is a JSON string holding either a
 // C99 hexadecimal floating constant ("-0x1.8p+1") or an exact rational ("-3", "7/20").  Plain
 // JSON numbers appear only in the integer fields "format_version" and "model.version" and in the
-// informational sections ("solver", "timings", "simulation", "ldi.proof" counters).
+// informational sections ("solver", "simulation", the "ldi.proof" counters).
 #pragma once
 
 #include <cstddef>

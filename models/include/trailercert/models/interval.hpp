@@ -13,7 +13,9 @@
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <iosfwd>
 #include <limits>
 #include <stdexcept>
@@ -57,12 +59,53 @@ class Interval {
   double hi_ = 0.0;
 };
 
-Interval operator+(const Interval& a, const Interval& b);
-Interval operator-(const Interval& a, const Interval& b);
-Interval operator*(const Interval& a, const Interval& b);
-Interval operator/(const Interval& a, const Interval& b);
-Interval operator-(const Interval& a);
+namespace interval_detail {
+// One ulp outwards: encloses a correctly rounded (round-to-nearest) elementary operation.  The
+// same as std::nextafter(x, +-inf), on the bit pattern (the hot path of every interval proof):
+// IEEE 754 doubles of one sign are ordered like their bit patterns.
+inline double up(double x) {
+  if (std::isnan(x) || x == std::numeric_limits<double>::infinity()) return x;
+  if (x == 0.0) return std::numeric_limits<double>::denorm_min();
+  const auto bits = std::bit_cast<std::uint64_t>(x);
+  return std::bit_cast<double>(x > 0.0 ? bits + 1 : bits - 1);
+}
+inline double down(double x) { return -up(-x); }
+inline bool is_zero(const Interval& a) { return a.lo() == 0.0 && a.hi() == 0.0; }
+// 0 * inf occurs only for unbounded operands; the product of a zero bound is zero then.
+inline double mul_or_zero(double a, double b) { return (a == 0.0 || b == 0.0) ? 0.0 : a * b; }
+}  // namespace interval_detail
+
+// + - * are inline: they are most of the work of an interval proof.  Adding or multiplying by an
+// exact 0, or multiplying by an exact +-1, is exact and is not widened.
+inline Interval operator-(const Interval& a) { return Interval(-a.hi(), -a.lo()); }
 inline Interval operator+(const Interval& a) { return a; }
+inline Interval operator+(const Interval& a, const Interval& b) {
+  using namespace interval_detail;
+  if (is_zero(a)) return b;
+  if (is_zero(b)) return a;
+  return Interval(down(a.lo() + b.lo()), up(a.hi() + b.hi()));
+}
+inline Interval operator-(const Interval& a, const Interval& b) {
+  using namespace interval_detail;
+  if (is_zero(b)) return a;
+  if (is_zero(a)) return -b;
+  return Interval(down(a.lo() - b.hi()), up(a.hi() - b.lo()));
+}
+inline Interval operator*(const Interval& a, const Interval& b) {
+  using namespace interval_detail;
+  const bool a_point = a.lo() == a.hi(), b_point = b.lo() == b.hi();
+  if ((a_point && a.lo() == 0.0) || (b_point && b.lo() == 0.0)) return Interval(0.0);
+  if (a_point && (a.lo() == 1.0 || a.lo() == -1.0)) return a.lo() > 0.0 ? b : -b;
+  if (b_point && (b.lo() == 1.0 || b.lo() == -1.0)) return b.lo() > 0.0 ? a : -a;
+  if (a_point && b_point) {  // a product that is exact needs no widening
+    const double p = a.lo() * b.lo();
+    return std::fma(a.lo(), b.lo(), -p) == 0.0 ? Interval(p) : Interval(down(p), up(p));
+  }
+  const double p0 = mul_or_zero(a.lo(), b.lo()), p1 = mul_or_zero(a.lo(), b.hi()), p2 = mul_or_zero(a.hi(), b.lo()),
+               p3 = mul_or_zero(a.hi(), b.hi());
+  return Interval(down(std::min(std::min(p0, p1), std::min(p2, p3))), up(std::max(std::max(p0, p1), std::max(p2, p3))));
+}
+Interval operator/(const Interval& a, const Interval& b);
 
 // Hull of two intervals.
 Interval hull(const Interval& a, const Interval& b);
