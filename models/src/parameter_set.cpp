@@ -115,7 +115,14 @@ std::vector<Interval> jacobian_enclosure(const VehicleGeometry& vehicle, int dir
   for (std::size_t i = 0; i < dim; ++i) p.push_back(Dual<Interval>::variable(Interval(lo[i], hi[i]), i, dim));
   std::vector<Dual<Interval>> graded = error_jacobian_entries(vehicle, direction, nominal_at(vehicle, p));
   std::vector<Interval> centre(dim);
-  for (std::size_t i = 0; i < dim; ++i) centre[i] = Interval(lo[i] + 0.5 * (hi[i] - lo[i]));
+  bool finite_centre = true;
+  for (std::size_t i = 0; i < dim; ++i) {
+    centre[i] = Interval(lo[i] + 0.5 * (hi[i] - lo[i]));
+    finite_centre = finite_centre && std::isfinite(centre[i].lo());
+  }
+  if (gradients != nullptr) *gradients = graded;
+  // A box too wide for its centre to be a double has no mean-value form: the natural one stands.
+  if (!finite_centre) return result;
   const std::vector<Interval> at_centre = error_jacobian_entries(vehicle, direction, nominal_at(vehicle, centre));
   for (std::size_t k = 0; k < result.size(); ++k) {
     Interval mv = at_centre[k];
@@ -126,7 +133,6 @@ std::vector<Interval> jacobian_enclosure(const VehicleGeometry& vehicle, int dir
     if (!(l <= h)) throw std::logic_error("jacobian enclosure: disjoint enclosures of one entry (an unsound interval operation)");
     result[k] = Interval(l, h);
   }
-  if (gradients != nullptr) *gradients = std::move(graded);
   return result;
 }
 

@@ -300,9 +300,33 @@ TEST(CheckMalformed, ExtremeDoublesAreDecidedNotCrashedOn) {
   EXPECT_EQ(r.claim, "perturbation");
 }
 
+TEST(CheckMalformed, ResourceLimits) {
+  // More trailers than the format allows.
+  Result r = mutate([](json& d) {
+    for (int i = 0; i < 10; ++i) d["vehicle"]["trailers"].push_back(d["vehicle"]["trailers"][0]);
+  });
+  EXPECT_EQ(r.verdict, Verdict::malformed);
+  EXPECT_EQ(r.where, "vehicle.trailers");
+  // Rationals whose common denominator would make exact elimination explode.
+  r = mutate([](json& d) {
+    d["lyapunov"]["P"][0][0] = "1/" + std::string(400, '7');
+    d["lyapunov"]["P"][1][1] = "1/" + std::string(400, '3');
+  });
+  EXPECT_EQ(r.verdict, Verdict::malformed);
+  EXPECT_EQ(r.where, "lyapunov.P");
+  // A zero decodes to +0 (messages never print -0).
+  r = mutate([](json& d) { d["ldi"]["proof"]["boxes"][0]["hi"][2] = "-0x0p+0"; });
+  EXPECT_EQ(r.detail.find("-0,"), std::string::npos) << r.detail;
+}
+
 TEST(CheckMalformed, InvalidUtf8StillGivesPrintableReports) {
   for (const std::string& text : {std::string("\xff\xfe{}"), std::string("{\"format\": \"\xc3\x28\"}"),
                                   std::string("{\"a\":\x01}")}) {
+    // Names with a stray byte, an encoded surrogate, an overlong form, a code point > U+10FFFF.
+    for (const char* name : {"bad\xffname.json", "s\xed\xa0\x80.json", "o\xe0\x80\xaf.json", "b\xf4\x90\x80\x80.json"}) {
+      const Result r = check_certificate(text, name);
+      EXPECT_NO_THROW((void)to_json({r}).dump()) << name;
+    }
     const Result r = check_certificate(text, "bad\xffname.json");
     EXPECT_EQ(r.verdict, Verdict::malformed);
     EXPECT_NO_THROW((void)to_json({r}).dump());

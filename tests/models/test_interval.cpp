@@ -1,10 +1,17 @@
+#include <bit>
+#include <cfloat>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <utility>
 #include <functional>
 #include <random>
 
 #include <gtest/gtest.h>
 
 #include "test_support.hpp"
+#include "trailercert/models/dual.hpp"
+#include "trailercert/models/interval.hpp"
 
 namespace trailercert {
 namespace {
@@ -17,6 +24,60 @@ Interval random_interval(std::mt19937& rng, double center_range, double max_widt
 
 double sample(std::mt19937& rng, const Interval& x) {
   return x.lo() == x.hi() ? x.lo() : test::uniform(rng, x.lo(), x.hi());
+}
+
+TEST(Interval, UlpStepsMatchNextafterEverywhere) {
+  const double inf = std::numeric_limits<double>::infinity(), tiny = std::numeric_limits<double>::denorm_min();
+  for (double x : {0.0, -0.0, tiny, -tiny, DBL_MIN, -DBL_MIN, 1.0, -1.0, DBL_MAX, -DBL_MAX, inf, -inf, 0.1, -3e-310}) {
+    EXPECT_EQ(interval_detail::up(x), std::nextafter(x, inf)) << x;
+    EXPECT_EQ(interval_detail::down(x), std::nextafter(x, -inf)) << x;
+  }
+  std::mt19937_64 rng(3);
+  for (int i = 0; i < 100000; ++i) {
+    const double x = std::bit_cast<double>(rng());
+    if (std::isnan(x)) continue;
+    ASSERT_EQ(interval_detail::up(x), std::nextafter(x, inf)) << x;
+  }
+}
+
+TEST(Interval, ExactFastPathsAreExactAndUnderflowIsWidened) {
+  const Interval x(-0.3, 2.5);
+  EXPECT_EQ((Interval(0.0) + x).lo(), x.lo());
+  EXPECT_EQ((x - Interval(0.0)).hi(), x.hi());
+  EXPECT_EQ((Interval(0.0) - x).lo(), -x.hi());
+  EXPECT_EQ((Interval(1.0) * x).hi(), x.hi());
+  EXPECT_EQ((x * Interval(-1.0)).lo(), -x.hi());
+  EXPECT_EQ((Interval(0.0) * Interval::entire()).hi(), 0.0);
+  const Interval exact = Interval(1.5) * Interval(0.25);  // exact in binary
+  EXPECT_EQ(exact.lo(), 0.375);
+  EXPECT_EQ(exact.hi(), 0.375);
+  const Interval rounded = Interval(0.1) * Interval(0.3);
+  EXPECT_LT(rounded.lo(), rounded.hi());
+  // Products that underflow are never taken as exact (the FMA residual is not exact there).
+  for (const auto& [a, b] : {std::pair{0x1p-540, 0x1p-540}, std::pair{0x1p-1074, 1.25}, std::pair{0x1.8p-600, 0x1p-500},
+                             std::pair{0x1.8p-530, 0x1.4p-500}}) {
+    const Interval p = Interval(a) * Interval(b);
+    EXPECT_LT(p.lo(), p.hi()) << a << " * " << b;
+    // The exact product (exact in x87 long double for these short mantissas, and in range).
+    const long double product = static_cast<long double>(a) * static_cast<long double>(b);
+    EXPECT_LE(static_cast<long double>(p.lo()), product);
+    EXPECT_GE(static_cast<long double>(p.hi()), product);
+  }
+}
+
+TEST(Dual, SumsAndDifferencesAreExactOverIntervals) {
+  using D = Dual<Interval>;
+  const D a = D::variable(Interval(1.0, 2.0), 0, 2), b = D::variable(Interval(-1.0, 0.5), 1, 2);
+  const D s = a + b, d = a - b, n = -a;
+  EXPECT_EQ(s.derivative(0).lo(), 1.0);
+  EXPECT_EQ(s.derivative(0).hi(), 1.0);  // not widened
+  EXPECT_EQ(d.derivative(1).lo(), -1.0);
+  EXPECT_EQ(d.derivative(1).hi(), -1.0);
+  EXPECT_EQ(n.derivative(0).lo(), -1.0);
+  const D c = a + D(3.0);  // a constant contributes no gradient
+  EXPECT_EQ(c.derivative(0).lo(), 1.0);
+  EXPECT_EQ(c.derivative(1).lo(), 0.0);
+  EXPECT_EQ((D(3.0) - b).derivative(1).hi(), -1.0);
 }
 
 TEST(Interval, ArithmeticEnclosesPointResults) {

@@ -93,7 +93,7 @@ void matrix_at(const json& v, const std::string& path, std::size_t rows, std::si
 int integer_at(const json& v, const std::string& path) {
   if (!v.is_number_integer()) throw FormatError(path, std::string("must be an integer, not ") + v.type_name());
   if (!v.is_number_unsigned() || v.get<std::uint64_t>() > 1000000) {
-    throw FormatError(path, v.dump() + " is not a version number (an integer from 0 to 1000000)");
+    throw FormatError(path, v.dump() + " is not a version number (an integer from 0 to 1000000, written without a sign)");
   }
   return static_cast<int>(v.get<std::uint64_t>());
 }
@@ -114,6 +114,14 @@ struct Claims {
   Rationals K, P;
   mpq_class decay_rate, margin_P, margin_v, perturbation_bound;
 };
+
+void limit_denominators(const Rationals& values, const std::string& path) {
+  const std::size_t bits = mpz_sizeinbase(common_denominator(values).get_mpz_t(), 2);
+  if (bits > certificate::kMaxDenominatorBits) {
+    throw FormatError(path, "the common denominator of these numbers has " + std::to_string(bits) + " bits; at most " +
+                                std::to_string(certificate::kMaxDenominatorBits) + " are accepted");
+  }
+}
 
 VehicleGeometry decode_vehicle(const json& v, const std::string& source) {
   VehicleGeometry vehicle;
@@ -165,6 +173,10 @@ Claims decode(const json& doc, const std::string& source) {
   Claims c;
   c.vehicle = decode_vehicle(member(doc, "vehicle", ""), source);
   const std::size_t n = c.vehicle.num_trailers();
+  if (n > certificate::kMaxTrailers) {
+    throw FormatError("vehicle.trailers", std::to_string(n) + " trailers; this format version allows at most " +
+                                              std::to_string(certificate::kMaxTrailers));
+  }
   c.nx = n + 2;
   const std::string& direction = text_at(member(doc, "direction", ""), "direction");
   if (direction != "forward" && direction != "backward") {
@@ -222,6 +234,15 @@ Claims decode(const json& doc, const std::string& source) {
   c.margin_P = exact_at(member(margins, "lyapunov", "margins"), "margins.lyapunov");
   c.margin_v = exact_at(member(margins, "vertices", "margins"), "margins.vertices");
   c.perturbation_bound = exact_at(member(margins, "perturbation_bound", "margins"), "margins.perturbation_bound");
+  limit_denominators(c.P, "lyapunov.P");
+  limit_denominators(c.K, "controller.K");
+  Rationals all_A, all_B;
+  for (const Rationals& v : c.vertices) {
+    all_A.insert(all_A.end(), v.begin(), v.begin() + static_cast<std::ptrdiff_t>(c.nx * c.nx));
+    all_B.insert(all_B.end(), v.begin() + static_cast<std::ptrdiff_t>(c.nx * c.nx), v.end());
+  }
+  limit_denominators(all_A, "ldi.vertices[*].A");
+  limit_denominators(all_B, "ldi.vertices[*].B");
   return c;
 }
 
@@ -495,11 +516,19 @@ namespace {
 std::string printable(const std::string& s) {
   std::string out;
   for (std::size_t i = 0; i < s.size();) {
-    const auto c = static_cast<unsigned char>(s[i]);
-    const std::size_t length = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
-    bool ok = length > 0 && i + length <= s.size() && !(c >= 0xC0 && c <= 0xC1) && c <= 0xF4;
-    for (std::size_t k = 1; ok && k < length; ++k) ok = (static_cast<unsigned char>(s[i + k]) >> 6) == 0x2;
-    if (ok && length == 1 && (c < 0x20 || c == 0x7F)) ok = false;
+    const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(s[i + k]); };
+    const unsigned c = byte(0);
+    // The length of a well-formed sequence and the range of its second byte (RFC 3629, table 3-7
+    // of Unicode: no overlong forms, no surrogates, nothing above U+10FFFF).
+    std::size_t length = 0;
+    unsigned low = 0x80, high = 0xBF;
+    if (c >= 0x20 && c < 0x7F) length = 1;
+    else if (c >= 0xC2 && c <= 0xDF) length = 2;
+    else if (c >= 0xE0 && c <= 0xEF) length = 3, low = c == 0xE0 ? 0xA0 : 0x80, high = c == 0xED ? 0x9F : 0xBF;
+    else if (c >= 0xF0 && c <= 0xF4) length = 4, low = c == 0xF0 ? 0x90 : 0x80, high = c == 0xF4 ? 0x8F : 0xBF;
+    bool ok = length > 0 && i + length <= s.size();
+    if (ok && length > 1) ok = byte(1) >= low && byte(1) <= high;
+    for (std::size_t k = 2; ok && k < length; ++k) ok = byte(k) >= 0x80 && byte(k) <= 0xBF;
     if (ok) {
       out.append(s, i, length);
       i += length;
@@ -546,13 +575,22 @@ Result check_certificate(std::string_view text, const std::string& source) {
   r.vertices = c.vertices.size();
   r.boxes = c.boxes.size();
   Span span;
-  std::optional<ClaimFailure> failure = check_vertices(c, span);
-  r.varying_entries = span.varying.size();
-  if (!failure) failure = check_lyapunov(c);
-  if (!failure) failure = check_perturbation(c);
-  if (!failure) failure = check_vertex_lmis(c);
-  if (!failure) failure = check_coverage(c);
-  if (!failure) failure = check_enclosure(c, span);
+  std::optional<ClaimFailure> failure;
+  try {
+    failure = check_vertices(c, span);
+    r.varying_entries = span.varying.size();
+    if (!failure) failure = check_lyapunov(c);
+    if (!failure) failure = check_perturbation(c);
+    if (!failure) failure = check_vertex_lmis(c);
+    if (!failure) failure = check_coverage(c);
+    if (!failure) failure = check_enclosure(c, span);
+  } catch (const std::exception& e) {  // out of memory: no verdict on the claims
+    r.verdict = Verdict::malformed;
+    r.claim = "format";
+    r.where = "<document>";
+    r.detail = std::string("cannot be checked: ") + e.what();
+    return finish(r);
+  }
   if (failure) {
     r.verdict = Verdict::invalid;
     r.claim = failure->claim;
@@ -565,25 +603,19 @@ Result check_certificate(std::string_view text, const std::string& source) {
 }
 
 Result check_certificate_file(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
+  auto unreadable = [&file](const char* reason) {
     Result r;
     r.source = printable(file.string());
     r.claim = "format";
     r.where = "<file>";
-    r.detail = "cannot open the file for reading";
+    r.detail = reason;
     return r;
-  }
+  };
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return unreadable("cannot open the file for reading");
   std::ostringstream text;
   text << in.rdbuf();
-  if (in.bad()) {
-    Result r;
-    r.source = printable(file.string());
-    r.claim = "format";
-    r.where = "<file>";
-    r.detail = "read error";
-    return r;
-  }
+  if (in.bad()) return unreadable("read error");
   return check_certificate(text.str(), file.string());
 }
 

@@ -116,7 +116,10 @@ double round_up(const mpq_class& q) {
   return d;
 }
 
-double round_down(const mpq_class& q) { return -round_up(-q); }
+double round_down(const mpq_class& q) {
+  const double d = -round_up(-q);
+  return d == 0.0 ? 0.0 : d;  // +0, not -0, in messages
+}
 
 double approximate(const mpq_class& q) { return round_down(q); }
 

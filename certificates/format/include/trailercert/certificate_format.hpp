@@ -29,6 +29,11 @@ inline constexpr int kModelVersion = 1;
 inline constexpr int kMaxDepth = 16;                         // nesting of arrays and objects
 inline constexpr std::size_t kMaxNumberLength = 1100;        // characters in one exact number
 inline constexpr std::size_t kMaxDocumentBytes = std::size_t{1} << 30;
+inline constexpr std::size_t kMaxTrailers = 10;
+// Exact matrices: the least common denominator of each of P, K, all vertices' A, all vertices'
+// B may have at most this many bits (every set of doubles has at most 1074), which keeps the
+// exact elimination polynomial in the document's size.
+inline constexpr std::size_t kMaxDenominatorBits = 1100;
 
 // A certificate that breaks the format: `field` is the JSON path ("ldi.vertices[3].A[0][1]"),
 // empty for errors of the JSON text itself.

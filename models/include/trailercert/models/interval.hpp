@@ -97,9 +97,12 @@ inline Interval operator*(const Interval& a, const Interval& b) {
   if ((a_point && a.lo() == 0.0) || (b_point && b.lo() == 0.0)) return Interval(0.0);
   if (a_point && (a.lo() == 1.0 || a.lo() == -1.0)) return a.lo() > 0.0 ? b : -b;
   if (b_point && (b.lo() == 1.0 || b.lo() == -1.0)) return b.lo() > 0.0 ? a : -a;
-  if (a_point && b_point) {  // a product that is exact needs no widening
+  if (a_point && b_point) {
+    // A product that is exact needs no widening.  The FMA residual a b - p is itself exact only
+    // when p does not underflow (|p| >= 2^-969 leaves room for its 106 bits); below that, widen.
     const double p = a.lo() * b.lo();
-    return std::fma(a.lo(), b.lo(), -p) == 0.0 ? Interval(p) : Interval(down(p), up(p));
+    const bool exact = std::abs(p) >= 0x1p-969 && std::fma(a.lo(), b.lo(), -p) == 0.0;
+    return exact ? Interval(p) : Interval(down(p), up(p));
   }
   const double p0 = mul_or_zero(a.lo(), b.lo()), p1 = mul_or_zero(a.lo(), b.hi()), p2 = mul_or_zero(a.hi(), b.lo()),
                p3 = mul_or_zero(a.hi(), b.hi());
