@@ -26,6 +26,7 @@ include(TrailercertDependencies)
 
 add_subdirectory(models)
 add_subdirectory(synthesis)
+add_subdirectory(lattices)
 add_subdirectory(verify)
 add_subdirectory(tools)
 
