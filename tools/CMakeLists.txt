@@ -3,8 +3,9 @@ add_executable(trailercert
   trailercert/main.cpp
   trailercert/model_commands.cpp
   trailercert/sdp_commands.cpp
-  trailercert/certify_commands.cpp)
-target_link_libraries(trailercert PRIVATE trailercert::models trailercert::sdp trailercert::certify trailercert::report CLI11::CLI11 nlohmann_json::nlohmann_json)
+  trailercert/certify_commands.cpp
+  trailercert/lattice_commands.cpp)
+target_link_libraries(trailercert PRIVATE trailercert::models trailercert::sdp trailercert::certify trailercert::report trailercert::lattices CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(trailercert PRIVATE TRAILERCERT_VERSION="${PROJECT_VERSION}")
 trailercert_use_build_flags(trailercert)
 install(TARGETS trailercert EXPORT trailercertTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -46,4 +46,7 @@ void add_sdp_commands(CLI::App& app, int& exit_code);
 // Registers `trailercert certify`.
 void add_certify_commands(CLI::App& app, int& exit_code);
 
+// Registers `trailercert lattice build | plan`.
+void add_lattice_commands(CLI::App& app, int& exit_code);
+
 }  // namespace trailercert::cli

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   cli::add_model_commands(app, exit_code);
   cli::add_sdp_commands(app, exit_code);
   cli::add_certify_commands(app, exit_code);
+  cli::add_lattice_commands(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

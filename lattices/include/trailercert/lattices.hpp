@@ -29,6 +29,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -238,7 +239,7 @@ Constraints load_constraints(const std::filesystem::path& file, const Lattice& l
 
 struct PlanOptions {
   bool use_heuristic = true;   // false: Dijkstra (h = 0), the exhaustive reference
-  int heuristic_radius = 24;   // cells of the free-space look-up table
+  int heuristic_radius = 20;   // cells of the free-space look-up table
   long max_expansions = 5'000'000;
 };
 
@@ -253,7 +254,10 @@ struct PlanResult {
   double seconds_heuristic = 0.0;
 };
 
-// The planner with its precomputed heuristic look-up table (reuse it for many queries).
+struct PlannerData;
+
+// The planner with its precomputed heuristic look-up table (reuse it for many queries).  It
+// keeps a reference to the lattice, which must outlive it.
 class Planner {
  public:
   explicit Planner(const Lattice& lattice, PlanOptions options = {});
@@ -269,6 +273,7 @@ class Planner {
   double rho_ = 0.0;  // min cost per metre of trailer-axle displacement over primitives
   // table_[heading][state] -> cost from (0,0,heading,state) to (dx,dy,h,v) within the radius
   std::vector<std::vector<std::vector<float>>> table_;
+  std::shared_ptr<PlannerData> data_;  // heading classes, primitives by start, body rectangles
   double seconds_table_ = 0.0;
   std::size_t table_index(int dx, int dy, int heading, int state) const;
 };
