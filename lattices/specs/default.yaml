@@ -16,6 +16,7 @@ bounds:
   max_steering_acceleration: 1.0  # [rad/m^2] |u|
   max_joint_angle: 0.8         # [rad] |beta3|, |beta2| (checked inside the domain of definition)
   max_length: 120              # [m]
+  margin: 0.01                 # [rad, rad/m] the collocation nodes keep this far inside the bounds
 cost: {alpha: 1.0, omega: 10.0, u: 1.0}   # int (1 + alpha^2 + 10 omega^2 + u^2) ds
 intervals: 60                  # collocation intervals per primitive
 validation_tolerance: 0.02     # [m, rad] endpoint error after re-integration with RK4

@@ -146,7 +146,7 @@ std::string cache_key(const VehicleGeometry& v, const LatticeSpec& s, const Eige
      << v.truck.max_steering_angle << ',' << v.truck.max_steering_rate;
   for (const auto& t : v.trailers) os << '|' << t.length << ',' << t.hitch_offset;
   os << '|' << s.max_steering_angle << ',' << s.max_steering_rate << ',' << s.max_steering_acceleration << ','
-     << s.max_joint_angle << ',' << s.max_length << ',' << s.weights.alpha << ',' << s.weights.omega << ','
+     << s.max_joint_angle << ',' << s.max_length << ',' << s.bound_margin << ',' << s.weights.alpha << ',' << s.weights.omega << ','
      << s.weights.u << ',' << s.intervals << '|' << free_end;
   for (Eigen::Index i = 0; i < z0.size(); ++i) os << ',' << z0(i);
   for (Eigen::Index i = 0; i < z1.size(); ++i) os << ',' << z1(i);

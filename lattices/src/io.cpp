@@ -123,7 +123,8 @@ std::string lattice_to_json(const Lattice& l) {
             {"vertex_curvatures", curvatures}, {"backward", s.backward},
             {"bounds", {{"max_steering_angle", s.max_steering_angle}, {"max_steering_rate", s.max_steering_rate},
                         {"max_steering_acceleration", s.max_steering_acceleration},
-                        {"max_joint_angle", s.max_joint_angle}, {"max_length", s.max_length}}},
+                        {"max_joint_angle", s.max_joint_angle}, {"max_length", s.max_length},
+                        {"margin", s.bound_margin}}},
             {"cost", {{"alpha", s.weights.alpha}, {"omega", s.weights.omega}, {"u", s.weights.u}}},
             {"intervals", s.intervals}, {"validation_tolerance", s.validation_tolerance},
             {"reduction_factor", s.reduction_factor}};
@@ -193,6 +194,7 @@ Lattice lattice_from_json(const std::string& text, const std::string& source) {
   s.max_steering_acceleration = f.number(b, "max_steering_acceleration", "spec.bounds");
   s.max_joint_angle = f.number(b, "max_joint_angle", "spec.bounds");
   s.max_length = f.number(b, "max_length", "spec.bounds");
+  s.bound_margin = b.contains("margin") ? f.number(b, "margin", "spec.bounds") : 0.01;
   const json& c = f.at(sp, "cost", "spec");
   s.weights = {f.number(c, "alpha", "spec.cost"), f.number(c, "omega", "spec.cost"), f.number(c, "u", "spec.cost")};
   s.intervals = f.integer(sp, "intervals", "spec");
@@ -208,6 +210,7 @@ Lattice lattice_from_json(const std::string& text, const std::string& source) {
   if (!s.bodies.empty() && s.bodies.size() != l.vehicle.num_trailers() + 1) {
     throw InputError(source, "spec.bodies", std::to_string(s.bodies.size()), "must have one body per axle");
   }
+  validate_spec(s, l.vehicle, source);
   const auto keys = state_keys(l.vehicle.num_trailers());
   const json& prims = f.array(j, "primitives", "");
   for (std::size_t i = 0; i < prims.size(); ++i) {
@@ -221,6 +224,18 @@ Lattice lattice_from_json(const std::string& text, const std::string& source) {
     q.start = vertex_from(f, f.at(pj, "start", p), p + ".start", s);
     q.end = vertex_from(f, f.at(pj, "end", p), p + ".end", s);
     if (q.start.ix != 0 || q.start.iy != 0) throw InputError(source, p + ".start.ix", std::to_string(q.start.ix), "a primitive starts at cell [0, 0]");
+    // The vertex states written beside the indices must be the vertices' states.
+    for (const char* which : {"start", "end"}) {
+      const Vertex& vx = std::string(which) == "start" ? q.start : q.end;
+      const Eigen::VectorXd z = vertex_vector(l.vehicle, s, vx.ix * s.resolution, vx.iy * s.resolution, s.heading_angle(vx.heading), vx.state);
+      const json& vj = pj[which];
+      for (std::size_t c2 = 0; c2 < keys.size(); ++c2) {
+        const double value = f.number(vj, keys[c2], p + "." + which);
+        if (std::abs(value - z(static_cast<Eigen::Index>(c2))) > 1e-6) {
+          throw InputError(source, p + "." + which + "." + keys[c2], std::to_string(value), "must equal the state of the vertex given by ix, iy, heading, state");
+        }
+      }
+    }
     q.cost = f.number(pj, "cost", p);
     if (!(q.cost > 0)) throw InputError(source, p + ".cost", std::to_string(q.cost), "must be > 0");
     q.length = f.number(pj, "length", p);

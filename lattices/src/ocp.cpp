@@ -33,7 +33,6 @@ namespace {
 using Ipopt::Index;
 using Ipopt::Number;
 using D1 = Dual<double>;
-constexpr double kBoundMargin = 0.01;  // [rad, rad/m]
 using D2 = Dual<D1>;
 
 // F at one node with its Jacobian over the node variables (z, u) and the Hessians of the
@@ -104,10 +103,10 @@ class PrimitiveNlp : public Ipopt::TNLP {
 
   bool get_bounds_info(Index n, Number* xl, Number* xu, Index m, Number* gl, Number* gu) override {
     const double inf = 1e19;
-    // The nodes get bounds tightened by kBoundMargin: between nodes the states may bulge a
-    // little beyond the nodes' values, and re-validation checks the true bounds everywhere.
-    const double amax = alpha_max() - kBoundMargin, wmax = omega_max() - kBoundMargin;
-    const double bmax = spec_.max_joint_angle - kBoundMargin;
+    // The nodes get bounds tightened by spec.bound_margin: between nodes the states may bulge
+    // a little beyond the nodes' values, and re-validation checks the true bounds everywhere.
+    const double amax = alpha_max() - spec_.bound_margin, wmax = omega_max() - spec_.bound_margin;
+    const double bmax = spec_.max_joint_angle - spec_.bound_margin;
     for (int k = 0; k <= N_; ++k) {
       double* lo = xl + k * nv_;
       double* hi = xu + k * nv_;

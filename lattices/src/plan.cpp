@@ -306,6 +306,10 @@ PlanResult Planner::plan(const Scenario& sc, const Constraints& constraints) con
   }
   std::unordered_set<long long> forbidden;
   for (const auto& f : constraints.forbidden) forbidden.insert(static_cast<long long>(f[0]) * 1000003LL + f[1]);
+  // The last primitive matters only when it opens some forbidden succession: other ids are
+  // folded into -1, which keeps the state space small without losing optimality.
+  std::vector<bool> opens(lattice_.primitives.size(), false);
+  for (const auto& f : constraints.forbidden) opens[static_cast<std::size_t>(f[0])] = true;
   const bool track_last = !constraints.forbidden.empty();
   const int dwell = constraints.min_dwell;
 
@@ -353,7 +357,7 @@ PlanResult Planner::plan(const Scenario& sc, const Constraints& constraints) con
         }
         ndir = p.direction;
       }
-      const Key nk{cur.key.ix + p.end.ix, cur.key.iy + p.end.iy, p.end.heading, p.end.state, track_last ? pid : -1, ndir, ndwell};
+      const Key nk{cur.key.ix + p.end.ix, cur.key.iy + p.end.iy, p.end.heading, p.end.state, track_last && opens[static_cast<std::size_t>(pid)] ? pid : -1, ndir, ndwell};
       const double ng = cur.g + p.cost;
       const auto it = index.find(nk);
       if (it != index.end() && nodes[static_cast<std::size_t>(it->second)].g <= ng) continue;

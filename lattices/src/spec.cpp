@@ -133,6 +133,8 @@ LatticeSpec parse_spec(const std::string& yaml_text, const std::string& source) 
     s.max_steering_acceleration = r.optional_number(b, "max_steering_acceleration", "bounds.", s.max_steering_acceleration);
     s.max_joint_angle = r.optional_number(b, "max_joint_angle", "bounds.", s.max_joint_angle);
     s.max_length = r.optional_number(b, "max_length", "bounds.", s.max_length);
+    s.bound_margin = r.optional_number(b, "margin", "bounds.", s.bound_margin);
+    if (s.bound_margin < 0 || s.bound_margin > 0.2) r.fail("bounds.margin", b["margin"], "must be in [0, 0.2]");
     if (s.max_steering_angle < 0 || s.max_steering_angle >= std::numbers::pi / 2) r.fail("bounds.max_steering_angle", b["max_steering_angle"], "must be in [0, pi/2) (0: the vehicle's)");
     if (s.max_steering_rate < 0) r.fail("bounds.max_steering_rate", b["max_steering_rate"], "must be >= 0 (0: the vehicle's)");
     if (s.max_steering_acceleration <= 0) r.fail("bounds.max_steering_acceleration", b["max_steering_acceleration"], "must be > 0");

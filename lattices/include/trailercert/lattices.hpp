@@ -81,6 +81,7 @@ struct LatticeSpec {
   double max_steering_acceleration = 1.0;
   double max_joint_angle = 0.8;
   double max_length = 120.0;  // longest primitive [m]
+  double bound_margin = 0.01;  // the OCP's nodes keep this far inside the angle and rate bounds
   CostWeights weights;
   int intervals = 40;               // collocation intervals per primitive (the samples are its nodes)
   double validation_tolerance = 0.02;  // endpoint error [m, rad] after re-integration
