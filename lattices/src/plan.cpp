@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 #include <queue>
+#include <tuple>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -65,6 +66,7 @@ struct PlannerData {
   HeadingClasses classes;
   std::vector<std::vector<int>> starts;               // by heading * V + state
   std::vector<std::vector<std::vector<Rect>>> rects;  // [primitive][sample][body] at the origin
+  std::vector<std::array<double, 4>> swept_box;       // [primitive]: box around all its bodies
 };
 
 std::size_t Planner::table_index(int dx, int dy, int heading, int state) const {
@@ -93,11 +95,18 @@ Planner::Planner(const Lattice& lattice, PlanOptions options) : lattice_(lattice
   data_->starts.resize(static_cast<std::size_t>(H * V));
   for (const auto& p : lattice.primitives) data_->starts[static_cast<std::size_t>(p.start.heading * V + p.start.state)].push_back(p.id);
   data_->rects.resize(lattice.primitives.size());
+  data_->swept_box.resize(lattice.primitives.size());
   for (const auto& p : lattice.primitives) {
     auto& pr = data_->rects[static_cast<std::size_t>(p.id)];
+    auto& box = data_->swept_box[static_cast<std::size_t>(p.id)];
+    box = {1e300, 1e300, -1e300, -1e300};
     for (const auto& z : p.z) {
       std::vector<Rect> bodies;
-      for (const auto& c : body_rectangles(lattice, z)) bodies.push_back(make_rect(c, 0.0, 0.0));
+      for (const auto& c : body_rectangles(lattice, z)) {
+        bodies.push_back(make_rect(c, 0.0, 0.0));
+        box = {std::min(box[0], bodies.back().xmin), std::min(box[1], bodies.back().ymin),
+               std::max(box[2], bodies.back().xmax), std::max(box[3], bodies.back().ymax)};
+      }
       pr.push_back(std::move(bodies));
     }
   }
@@ -249,6 +258,17 @@ PlanResult Planner::plan(const Scenario& sc, const Constraints& constraints) con
     const long long key = ((static_cast<long long>(ix) + (1 << 20)) << 42) ^ ((static_cast<long long>(iy) + (1 << 20)) << 20) ^ pid;
     const auto it = edge_free.find(key);
     if (it != edge_free.end()) return it->second;
+    // Whole-primitive box first: inside the bounds and apart from every obstacle's box means
+    // free without looking at the samples (most edges in open space).
+    const auto& box = data_->swept_box[static_cast<std::size_t>(pid)];
+    const double bx0 = box[0] + ix * res, by0 = box[1] + iy * res, bx1 = box[2] + ix * res, by1 = box[3] + iy * res;
+    if (bx0 >= bounds[0] && by0 >= bounds[1] && bx1 <= bounds[2] && by1 <= bounds[3] &&
+        std::none_of(obstacles.begin(), obstacles.end(), [&](const ObstacleBox& o) {
+          return !(bx1 < o.xmin || bx0 > o.xmax || by1 < o.ymin || by0 > o.ymax);
+        })) {
+      edge_free.emplace(key, true);
+      return true;
+    }
     bool ok = true;
     for (const auto& sample : data_->rects[static_cast<std::size_t>(pid)]) {
       for (const auto& r : sample) {
@@ -321,15 +341,17 @@ PlanResult Planner::plan(const Scenario& sc, const Constraints& constraints) con
   };
   std::vector<Node> nodes;
   std::unordered_map<Key, int, KeyHash> index;
-  using Item = std::pair<double, int>;  // f, node
+  // (f, -g, node): among equal f the deeper node first, which shortens plateaus of equal f.
+  using Item = std::tuple<double, double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
   const Key k0{start.ix, start.iy, start.heading, start.state, -1, 0, dwell};
   nodes.push_back({k0, 0.0, -1, -1});
   index[k0] = 0;
-  open.push({h_of(start), 0});
+  open.push({h_of(start), 0.0, 0});
   int found = -1;
   while (!open.empty()) {
-    const auto [f, ni] = open.top();
+    const auto [f, neg_g, ni] = open.top();
+    (void)neg_g;
     open.pop();
     const Node cur = nodes[static_cast<std::size_t>(ni)];
     const Vertex cv{cur.key.ix, cur.key.iy, cur.key.heading, cur.key.state};
@@ -366,7 +388,7 @@ PlanResult Planner::plan(const Scenario& sc, const Constraints& constraints) con
       if (it == index.end()) {
         index[nk] = static_cast<int>(nodes.size());
         nodes.push_back({nk, ng, ni, pid});
-        open.push({ng + h_of(nv), static_cast<int>(nodes.size() - 1)});
+        open.push({ng + h_of(nv), -ng, static_cast<int>(nodes.size() - 1)});
       } else {
         // A better path to a known node (also a closed one: the heuristic is admissible but not
         // necessarily consistent, so closed nodes are reopened).
@@ -374,7 +396,7 @@ PlanResult Planner::plan(const Scenario& sc, const Constraints& constraints) con
         n.g = ng;
         n.parent = ni;
         n.primitive = pid;
-        open.push({ng + h_of(nv), it->second});
+        open.push({ng + h_of(nv), -ng, it->second});
       }
     }
   }

@@ -78,6 +78,7 @@ int run_build(const BuildCommand& c) {
 struct PlanCommand {
   std::string lattice, scenario, constraints, out, svg;
   bool json = false, dijkstra = false;
+  int heuristic_radius = lat::PlanOptions{}.heuristic_radius;
 };
 
 int run_plan(const PlanCommand& c) {
@@ -87,6 +88,7 @@ int run_plan(const PlanCommand& c) {
   if (!c.constraints.empty()) constraints = lat::load_constraints(c.constraints, lattice);
   lat::PlanOptions options;
   options.use_heuristic = !c.dijkstra;
+  options.heuristic_radius = c.heuristic_radius;
   const lat::Planner planner(lattice, options);
   const lat::PlanResult r = planner.plan(scenario, constraints);
   if (!r.found) {
@@ -140,6 +142,9 @@ void add_lattice_commands(CLI::App& app, int& exit_code) {
       ->check(CLI::ExistingFile);
   plan->add_option("--out", p->out, "plan JSON to write")->required();
   plan->add_option("--svg", p->svg, "SVG drawing of the plan with the bodies along it");
+  plan->add_option("--heuristic-radius", p->heuristic_radius, "radius of the free-space heuristic table [cells]")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 200));
   plan->add_flag("--dijkstra", p->dijkstra, "no heuristic (exhaustive Dijkstra; for comparison)");
   plan->add_flag("--json", p->json, "machine-readable summary on stdout");
   plan->callback([p, &exit_code] { exit_code = run_plan(*p); });
