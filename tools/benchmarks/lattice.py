@@ -40,8 +40,9 @@ with tempfile.TemporaryDirectory() as tmp:
         builds.append(run([cli, "lattice", "build", vehicle, spec, "--out", lattice, "--json",
                            "--svg", os.path.join(a.docs, "lattice-primitives.svg")]))
     with tempfile.TemporaryDirectory() as cache:
-        run([cli, "lattice", "build", vehicle, spec, "--out", lattice, "--cache", cache, "--json"])
-        cached = run([cli, "lattice", "build", vehicle, spec, "--out", lattice, "--cache", cache, "--json"])
+        again = os.path.join(tmp, "cached.json")
+        run([cli, "lattice", "build", vehicle, spec, "--out", again, "--cache", cache, "--json"])
+        cached = run([cli, "lattice", "build", vehicle, spec, "--out", again, "--cache", cache, "--json"])
     lat = json.load(open(lattice))
     solved = [p for p in lat["primitives"] if p["origin"] == "solved"]
     plans = {}
