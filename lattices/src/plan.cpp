@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <limits>
 #include <numbers>
 #include <queue>
@@ -41,6 +42,8 @@ Rect make_rect(const std::array<std::array<double, 2>, 4>& c, double dx, double 
 struct HeadingClasses {
   std::vector<int> representative;   // per heading
   std::vector<Symmetry> to_rep;      // per heading: to_rep[k].heading(k) == representative[k]
+  std::vector<std::vector<int>> heading_map;  // [k][h] = to_rep[k].heading(h), precomputed
+  std::vector<std::vector<int>> state_map;    // [k][v] = to_rep[k].state(v)
 };
 
 HeadingClasses heading_classes(const LatticeSpec& spec) {
@@ -56,6 +59,14 @@ HeadingClasses heading_classes(const LatticeSpec& spec) {
         c.to_rep[static_cast<std::size_t>(k)] = g;
       }
     }
+  }
+  for (int k = 0; k < H; ++k) {
+    const Symmetry& g = c.to_rep[static_cast<std::size_t>(k)];
+    std::vector<int> hm, sm;
+    for (int h = 0; h < H; ++h) hm.push_back(g.heading(spec, h));
+    for (int v = 0; v < static_cast<int>(spec.vertex_curvatures.size()); ++v) sm.push_back(g.state(spec, v));
+    c.heading_map.push_back(std::move(hm));
+    c.state_map.push_back(std::move(sm));
   }
   return c;
 }
@@ -166,8 +177,10 @@ double Planner::heuristic(const Vertex& from, const Vertex& to) const {
   const Symmetry& g = data_->classes.to_rep[static_cast<std::size_t>(from.heading)];
   const int rep = data_->classes.representative[static_cast<std::size_t>(from.heading)];
   const auto d = g.apply(std::array<int, 2>{dxi, dyi});
-  const float t = table_[static_cast<std::size_t>(rep)][static_cast<std::size_t>(g.state(lattice_.spec, from.state))]
-                        [table_index(d[0], d[1], g.heading(lattice_.spec, to.heading), g.state(lattice_.spec, to.state))];
+  const auto& hm = data_->classes.heading_map[static_cast<std::size_t>(from.heading)];
+  const auto& sm = data_->classes.state_map[static_cast<std::size_t>(from.heading)];
+  const float t = table_[static_cast<std::size_t>(rep)][static_cast<std::size_t>(sm[static_cast<std::size_t>(from.state)])]
+                        [table_index(d[0], d[1], hm[static_cast<std::size_t>(to.heading)], sm[static_cast<std::size_t>(to.state)])];
   // The table is exact for paths that stay within the radius R; a path that leaves it reaches
   // a vertex at distance > R res and comes back, so it costs at least rho (2 R res - |d|).
   const double outside = rho_ * (2.0 * R * res - dist);
@@ -208,6 +221,7 @@ Vertex nearest_vertex(const LatticeSpec& spec, const Pose& p) {
 
 PlanResult Planner::plan(const Scenario& sc, const Constraints& constraints) const {
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
   const LatticeSpec& spec = lattice_.spec;
   const double res = spec.resolution;
   PlanResult out;
@@ -230,6 +244,8 @@ PlanResult Planner::plan(const Scenario& sc, const Constraints& constraints) con
     double xmin, ymin, xmax, ymax;
   };
   std::vector<ObstacleBox> obstacles;
+  Polygon scratch;
+  scratch.reserve(4);
   for (const auto& o : sc.obstacles) {
     ObstacleBox b{&o, 1e300, 1e300, -1e300, -1e300};
     for (const auto& p : o) {
@@ -244,7 +260,8 @@ PlanResult Planner::plan(const Scenario& sc, const Constraints& constraints) con
     if (r0.xmin + dx < bounds[0] || r0.xmax + dx > bounds[2] || r0.ymin + dy < bounds[1] || r0.ymax + dy > bounds[3]) return false;
     for (const auto& o : obstacles) {
       if (r0.xmax + dx < o.xmin || r0.xmin + dx > o.xmax || r0.ymax + dy < o.ymin || r0.ymin + dy > o.ymax) continue;
-      Polygon moved = r0.corners;
+      Polygon& moved = scratch;  // reused: no allocation per test
+      moved.assign(r0.corners.begin(), r0.corners.end());
       for (auto& p : moved) {
         p[0] += dx;
         p[1] += dy;
@@ -340,7 +357,9 @@ PlanResult Planner::plan(const Scenario& sc, const Constraints& constraints) con
     int primitive;
   };
   std::vector<Node> nodes;
+  nodes.reserve(1 << 16);
   std::unordered_map<Key, int, KeyHash> index;
+  index.reserve(1 << 16);
   // (f, -g, node): among equal f the deeper node first, which shortens plateaus of equal f.
   using Item = std::tuple<double, double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
@@ -415,6 +434,7 @@ PlanResult Planner::plan(const Scenario& sc, const Constraints& constraints) con
                  " expansions)";
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.cpu_seconds = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   out.seconds_heuristic = seconds_table_;
   return out;
 }

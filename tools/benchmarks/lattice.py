@@ -75,19 +75,21 @@ lines.append(f"| rebuild from the cache [s] (Ipopt runs: {cached[1]['ipopt_runs'
 lines.append(f"| max endpoint error after RK4 re-integration | {b0['max_endpoint_error']:.2e} |")
 lines.append("")
 lines.append("## Planning (`trailercert lattice plan`, A* with the free-space heuristic table)\n")
-lines.append("| scenario | primitives | direction changes | cost | expansions | A* search [ms] | heuristic table [ms] | CLI wall [ms] |")
-lines.append("|---|---|---|---|---|---|---|---|")
+lines.append("| scenario | primitives | direction changes | cost | expansions | A* search CPU [ms] | A* search wall [ms] | heuristic table [ms] | CLI wall [ms] |")
+lines.append("|---|---|---|---|---|---|---|---|---|")
 searches = []
 for s in scenarios:
     runs = plans[s]
     j = runs[0][1]
-    search = med([r[1]["seconds"] for r in runs]) * 1e3
+    search = med([r[1]["cpu_seconds"] for r in runs]) * 1e3
     searches.append(search)
     lines.append(f"| {s} | {len(j['primitives'])} | {j['direction_changes']} | {j['cost']:.1f} | {j['expansions']} | "
-                 f"{search:.1f} | {med([r[1]['seconds_heuristic_table'] for r in runs]) * 1e3:.1f} | "
+                 f"{search:.1f} | {med([r[1]['seconds'] for r in runs]) * 1e3:.1f} | {med([r[1]['seconds_heuristic_table'] for r in runs]) * 1e3:.1f} | "
                  f"{med([r[0] for r in runs]) * 1e3:.0f} |")
 lines.append("")
-lines.append(f"Median A* search time over the three scenarios: {med(searches):.1f} ms (target: under 50 ms). "
+lines.append(f"Median A* search CPU time over the three scenarios: {med(searches):.1f} ms (target: under 50 ms). "
+             "CPU time (std::clock) is reported beside the wall clock because the 2-core machine may be shared; "
+             f"load average at the end of the run: {os.getloadavg()[0]:.1f}. "
              "The CLI wall time also includes reading the lattice JSON and computing the heuristic table, "
              "which a long-running planner does once.\n")
 os.makedirs(os.path.dirname(a.out), exist_ok=True)

@@ -107,7 +107,7 @@ int run_plan(const PlanCommand& c) {
   if (c.json) {
     print_json({{"found", true}, {"plan", c.out}, {"cost", r.cost}, {"primitives", r.primitives},
                 {"direction_changes", changes}, {"expansions", r.expansions}, {"seconds", r.seconds},
-                {"seconds_heuristic_table", r.seconds_heuristic}});
+                {"cpu_seconds", r.cpu_seconds}, {"seconds_heuristic_table", r.seconds_heuristic}});
   } else {
     std::cout << "plan: " << r.primitives.size() << " primitives, cost " << r.cost << ", " << changes
               << " direction changes, " << r.expansions << " expansions, " << r.seconds * 1e3 << " ms (table "

@@ -251,7 +251,8 @@ struct PlanResult {
   std::vector<Vertex> vertices;  // start .. goal
   double cost = 0.0;
   long expansions = 0;
-  double seconds = 0.0;        // search (after the look-up table)
+  double seconds = 0.0;        // search (after the look-up table), wall clock
+  double cpu_seconds = 0.0;    // the same in process CPU time (robust to a loaded machine)
   double seconds_heuristic = 0.0;
 };
 
