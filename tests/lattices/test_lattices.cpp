@@ -26,13 +26,16 @@ const std::string kTruck = std::string(TRAILERCERT_VEHICLES_DIR) + "/truck-dolly
 
 double wrap(double a) { return std::remainder(a, 2 * std::numbers::pi); }
 
-// The tiny lattice, solved once for the whole test program (about 0.1 s in Release).
+// The tiny lattice, solved once per process (about 0.1 s in Release) and cached for the other
+// test processes (see tests/lattices/CMakeLists.txt).
 const lat::Lattice& tiny() {
   static const lat::Lattice l = [] {
     const auto v = trailercert::load_vehicle(kTruck);
     const auto spec = lat::load_spec(kData + "/tiny.yaml");
     lat::BuildReport report;
-    lat::Lattice built = lat::build_lattice(v, spec, {}, &report);
+    lat::BuildOptions options;
+    options.cache_dir = TRAILERCERT_LATTICE_TEST_CACHE;
+    lat::Lattice built = lat::build_lattice(v, spec, options, &report);
     EXPECT_TRUE(report.failures.empty());
     return built;
   }();
@@ -83,6 +86,29 @@ TEST(Primitives, DynamicsBoundsAndVertices) {
     }
     EXPECT_GE(p.cost, p.length - 1e-9);  // running cost >= 1 per metre
   }
+}
+
+TEST(Ocp, StraightLineIsTheAnalyticOptimum) {
+  // From (0, 0, 0) to (7, 0, 0), all straight: alpha = omega = u = 0 is feasible and the running
+  // cost is >= 1 per metre with equality only there, so S = 7 and J = 7.
+  const auto v = trailercert::load_vehicle(kTruck);
+  const auto spec = lat::load_spec(kData + "/tiny.yaml");
+  const Eigen::VectorXd z0 = lat::vertex_vector(v, spec, 0, 0, 0, 0);
+  const Eigen::VectorXd z1 = lat::vertex_vector(v, spec, 7, 0, 0, 0);
+  const lat::OcpResult r = lat::solve_ocp(v, spec, z0, z1, false);
+  ASSERT_TRUE(r.solved) << r.status;
+  EXPECT_NEAR(r.length, 7.0, 1e-6);
+  EXPECT_NEAR(r.cost, 7.0, 1e-6);
+  for (const auto& z : r.z) EXPECT_NEAR(z(5), 0.0, 1e-6);
+  // A 45 degree turn with a free end: the end heading and shape are met, the position is free.
+  const Eigen::VectorXd zt = lat::vertex_vector(v, spec, 0, 0, std::numbers::pi / 4, 0);
+  const lat::OcpResult t = lat::solve_ocp(v, spec, z0, zt, true);
+  ASSERT_TRUE(t.solved) << t.status;
+  EXPECT_NEAR(t.z.back()(2), std::numbers::pi / 4, 1e-9);
+  EXPECT_NEAR(t.z.back()(3), 0.0, 1e-9);
+  EXPECT_GT(t.z.back()(0), 5.0);
+  EXPECT_GT(t.z.back()(1), 1.0);
+  EXPECT_GT(t.iterations, 0);
 }
 
 TEST(Primitives, BackwardIsTheExactTimeReversal) {
