@@ -477,7 +477,6 @@ int reduce_lattice(Lattice& lattice, double eta) {
     return prims[static_cast<std::size_t>(orbits[a][0])].cost < prims[static_cast<std::size_t>(orbits[b][0])].cost;
   });
   std::vector<bool> kept(prims.size(), true);
-  int removed_orbits = 0;
   const int H = static_cast<int>(lattice.spec.headings.size());
   const int V = static_cast<int>(lattice.spec.vertex_curvatures.size());
   std::vector<std::vector<int>> by_start(static_cast<std::size_t>(H * V));
@@ -519,7 +518,6 @@ int reduce_lattice(Lattice& lattice, double eta) {
       }
     }
     if (replaced) {
-      ++removed_orbits;
       for (int i : orbits[o]) kept[static_cast<std::size_t>(i)] = false;
     }
   }
@@ -530,7 +528,6 @@ int reduce_lattice(Lattice& lattice, double eta) {
   const int removed = static_cast<int>(prims.size() - out.size());
   prims = std::move(out);
   sort_and_number(lattice);
-  (void)removed_orbits;
   return removed;
 }
 

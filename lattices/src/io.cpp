@@ -502,7 +502,6 @@ std::string plan_to_svg(const Lattice& l, const Scenario& sc, const PlanResult& 
   for (const auto& o : sc.obstacles) body << svg_polygon(o, "fill=\"#555\"");
   const double lw = std::max(xmax - xmin, ymax - ymin) / 400.0;
   const std::string colors[] = {"#1f77b4", "#2ca02c", "#d62728", "#9467bd"};
-  std::size_t drawn = 0;
   for (std::size_t i = 0; i < r.primitives.size(); ++i) {
     const Primitive& p = l.primitives[static_cast<std::size_t>(r.primitives[i])];
     const Vertex& at = r.vertices[i];
@@ -520,7 +519,6 @@ std::string plan_to_svg(const Lattice& l, const Scenario& sc, const PlanResult& 
         body << svg_polygon({rects[b].begin(), rects[b].end()},
                             "fill=\"none\" stroke=\"" + colors[b % 4] + "\" stroke-width=\"" + std::to_string(lw) + "\" opacity=\"0.6\"");
       }
-      ++drawn;
     }
   }
   auto marker = [&](const Pose& p, const char* color) {
@@ -530,7 +528,6 @@ std::string plan_to_svg(const Lattice& l, const Scenario& sc, const PlanResult& 
   };
   marker(sc.start, "#2ca02c");
   marker(sc.goal, "#d62728");
-  (void)drawn;
   return svg_document(xmin, ymin, xmax, ymax, body.str());
 }
 

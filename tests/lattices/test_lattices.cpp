@@ -111,6 +111,33 @@ TEST(Ocp, StraightLineIsTheAnalyticOptimum) {
   EXPECT_GT(t.iterations, 0);
 }
 
+TEST(Primitives, CurvedVertexStatesMirrorAndValidate) {
+  // Vertex states at circular equilibria kappa = +-0.05: the mirror maps one onto the other.
+  const auto v = trailercert::load_vehicle(kTruck);
+  auto spec = lat::load_spec(kData + "/tiny.yaml");
+  spec.vertex_curvatures = {0.0, 0.05, -0.05};
+  spec.backward = false;
+  spec.maneuvers = {lat::Maneuver{0, 2, std::nullopt, 0, 1}};
+  lat::BuildReport report;
+  const lat::Lattice l = lat::build_lattice(v, spec, {}, &report);
+  ASSERT_TRUE(report.failures.empty());
+  ASSERT_EQ(l.primitives.size(), 8u);
+  const auto eq = trailercert::circular_equilibrium(v, 0.05);
+  ASSERT_TRUE(eq.has_value());
+  for (const auto& p : l.primitives) {
+    const lat::Validation val = lat::validate_primitive(l, p);
+    EXPECT_TRUE(val.ok) << val.reason;
+    EXPECT_EQ(p.start.state, 0);
+    ASSERT_NE(p.end.state, 0);
+    const double sign = p.end.state == 1 ? 1.0 : -1.0;
+    // A left turn (end heading counter-clockwise of the start) ends in the left equilibrium.
+    const double turn = wrap(l.spec.heading_angle(p.end.heading) - l.spec.heading_angle(p.start.heading));
+    EXPECT_GT(turn * sign, 0.0) << p.id;
+    EXPECT_NEAR(p.z.back()(5), sign * std::atan(0.05 * v.truck.wheelbase), 1e-9);
+    EXPECT_NEAR(p.z.back()(3), sign * eq->joints[0], 1e-9);
+  }
+}
+
 TEST(Primitives, BackwardIsTheExactTimeReversal) {
   const lat::Lattice& l = tiny();
   int checked = 0;
