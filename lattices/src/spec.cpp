@@ -1,6 +1,7 @@
 // The lattice specification (YAML): parsing with field-naming errors, and the rules.
 #include <cmath>
 #include <fstream>
+#include <initializer_list>
 #include <numbers>
 #include <set>
 #include <sstream>
@@ -49,6 +50,19 @@ struct Reader {
     if (!n) return fallback;
     return number(n, prefix + key);
   }
+  // A misspelt key would silently fall back to a default: unknown keys are errors.
+  void only_keys(const YAML::Node& map, const std::string& prefix, std::initializer_list<const char*> keys) const {
+    for (const auto& kv : map) {
+      const std::string k = kv.first.as<std::string>();
+      bool known = false;
+      std::string list;
+      for (const char* allowed : keys) {
+        known = known || k == allowed;
+        list += std::string(list.empty() ? "" : ", ") + allowed;
+      }
+      if (!known) throw InputError(source, prefix + k, text_of(kv.second), "unknown key (known: " + list + ")");
+    }
+  }
   std::array<int, 2> pair(const YAML::Node& node, const std::string& field) const {
     if (!node || !node.IsSequence() || node.size() != 2) fail(field, node, "must be a list of two integers");
     return {integer(node[0], field + "[0]"), integer(node[1], field + "[1]")};
@@ -71,6 +85,8 @@ LatticeSpec parse_spec(const std::string& yaml_text, const std::string& source) 
   }
   const Reader r{source};
   if (!root.IsMap()) r.fail("(document)", root, "must be a mapping");
+  r.only_keys(root, "", {"name", "resolution", "headings", "vertex_curvatures", "backward", "bounds", "cost", "intervals",
+                         "validation_tolerance", "reduction_factor", "bodies", "maneuvers"});
   LatticeSpec s;
   if (root["name"]) s.name = root["name"].as<std::string>();
   s.resolution = r.number(root["resolution"], "resolution");
@@ -128,6 +144,8 @@ LatticeSpec parse_spec(const std::string& yaml_text, const std::string& source) 
   }
   if (const YAML::Node b = root["bounds"]) {
     if (!b.IsMap()) r.fail("bounds", b, "must be a mapping");
+    r.only_keys(b, "bounds.", {"max_steering_angle", "max_steering_rate", "max_steering_acceleration", "max_joint_angle",
+                               "max_length", "margin"});
     s.max_steering_angle = r.optional_number(b, "max_steering_angle", "bounds.", 0.0);
     s.max_steering_rate = r.optional_number(b, "max_steering_rate", "bounds.", 0.0);
     s.max_steering_acceleration = r.optional_number(b, "max_steering_acceleration", "bounds.", s.max_steering_acceleration);
@@ -143,6 +161,7 @@ LatticeSpec parse_spec(const std::string& yaml_text, const std::string& source) 
   }
   if (const YAML::Node c = root["cost"]) {
     if (!c.IsMap()) r.fail("cost", c, "must be a mapping");
+    r.only_keys(c, "cost.", {"alpha", "omega", "u"});
     s.weights.alpha = r.optional_number(c, "alpha", "cost.", s.weights.alpha);
     s.weights.omega = r.optional_number(c, "omega", "cost.", s.weights.omega);
     s.weights.u = r.optional_number(c, "u", "cost.", s.weights.u);
@@ -181,6 +200,7 @@ LatticeSpec parse_spec(const std::string& yaml_text, const std::string& source) 
     const std::string p = "maneuvers[" + std::to_string(i) + "].";
     const YAML::Node m = ms[i];
     if (!m.IsMap()) r.fail("maneuvers[" + std::to_string(i) + "]", m, "must be a mapping {from, to, end}");
+    r.only_keys(m, p, {"from", "to", "end", "from_state", "to_state"});
     Maneuver mv;
     mv.start_heading = r.integer(m["from"], p + "from");
     mv.end_heading = r.integer(m["to"], p + "to");

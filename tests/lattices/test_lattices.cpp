@@ -461,6 +461,8 @@ TEST(Files, BadSpecsNameTheField) {
   EXPECT_EQ(field_of([&] { lat::parse_spec(std::string("resolution: 1\n") + kHeadings + "maneuvers: [{from: 0, to: 1}]\nbounds: {max_joint_angle: 2}\n", "t"); }), "bounds.max_joint_angle");
   EXPECT_EQ(field_of([&] { lat::parse_spec(std::string("resolution: 1\n") + kHeadings + "maneuvers: [{from: 0, to: 1}]\nvertex_curvatures: [0, 0.05]\n", "t"); }), "vertex_curvatures[1]");
   EXPECT_EQ(field_of([&] { lat::parse_spec(std::string("resolution: x\n") + kHeadings, "t"); }), "resolution");
+  EXPECT_EQ(field_of([&] { lat::parse_spec(ok + "intervls: 30\n", "t"); }), "intervls");  // misspelt: not ignored
+  EXPECT_EQ(field_of([&] { lat::parse_spec(std::string("resolution: 1\n") + kHeadings + "maneuvers: [{from: 0, too: 1}]\n", "t"); }), "maneuvers[0].too");
   // Vehicle-dependent rules.
   auto spec = lat::parse_spec(ok + "bounds: {max_joint_angle: 1.5}\n", "t");
   const auto v = trailercert::load_vehicle(kTruck);
