@@ -107,7 +107,7 @@ struct OcpResult {
   double cost = 0.0;
   double length = 0.0;             // S: distance driven by the truck's rear axle [m]
   std::vector<Eigen::VectorXd> z;  // intervals + 1 nodes, z as above
-  std::vector<double> u;
+  std::vector<double> u;           // u[k] on interval k (piecewise constant); u[intervals] = 0
 };
 
 // Vertex-state vector z (omega = 0) at pose (x, y, theta) with vertex state `state`.
@@ -143,7 +143,7 @@ struct Primitive {
   double length = 0.0;
   std::vector<double> s;           // samples: distance driven [m]
   std::vector<Eigen::VectorXd> z;  // state at each sample
-  std::vector<double> u;           // steering acceleration at each sample
+  std::vector<double> u;           // steering acceleration on the interval after each sample (last: 0)
   int orbit = 0;                   // primitives related by symmetry or reversal share it
   std::string origin;              // "solved", "cache", "mirror/rotate of N", "reverse of N"
   int iterations = 0;              // Ipopt iterations of the solve it came from
@@ -188,8 +188,10 @@ struct BuildReport {
 Lattice build_lattice(const VehicleGeometry& vehicle, const LatticeSpec& spec, const BuildOptions& options,
                       BuildReport* report = nullptr);
 
-// Re-validation of one primitive with a separate integrator (RK4 on fine steps, its own
-// controls): endpoint error against its end vertex and every bound along it.
+// Re-validation of one primitive with a separate integrator (RK4, 20 steps per interval, its
+// own controls): forward primitives from the start vertex, backward ones from the end vertex
+// towards the start (the backward model is unstable in increasing s); the error at the other
+// vertex, the deviation from the samples, and every bound and the domain along it.
 struct Validation {
   bool ok = true;
   double endpoint_error = 0.0;         // max-norm, angles wrapped
