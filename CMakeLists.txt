@@ -28,6 +28,7 @@ include(TrailercertDependencies)
 add_subdirectory(models)
 add_subdirectory(certificates)
 add_subdirectory(synthesis)
+add_subdirectory(lattices)
 add_subdirectory(verify)
 add_subdirectory(tools)
 

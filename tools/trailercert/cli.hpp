@@ -49,4 +49,7 @@ void add_certify_commands(CLI::App& app, int& exit_code);
 // Registers `trailercert check` (check_cli.hpp).
 void add_check_commands(CLI::App& app, int& exit_code);
 
+// Registers `trailercert lattice build | plan`.
+void add_lattice_commands(CLI::App& app, int& exit_code);
+
 }  // namespace trailercert::cli
