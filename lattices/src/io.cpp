@@ -1,11 +1,11 @@
 // Files: the lattice JSON, scenarios, primitive constraints, plans, SVG drawings, atomic writes.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <numbers>
 #include <random>
 #include <set>
 #include <sstream>
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -15,20 +15,6 @@
 namespace trailercert::lattice {
 
 using nlohmann::json;
-
-void write_file_atomically(const std::filesystem::path& path, const std::string& contents) {
-  // Same directory, so that the rename is atomic; the pid keeps concurrent writers apart.
-  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-  const std::filesystem::path tmp = dir / ("." + path.filename().string() + ".tmp" + std::to_string(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-    out << contents;
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  std::filesystem::rename(tmp, path);
-}
 
 std::vector<std::string> state_keys(std::size_t n) {
   const std::string last = std::to_string(n + 1);
@@ -548,6 +534,72 @@ std::string primitives_to_svg(const Lattice& l) {
     body << "\"/>\n";
   }
   return svg_document(xmin - 2, ymin - 2, xmax + 2, ymax + 2, body.str());
+}
+
+std::string lattice_to_nav2_json(const Lattice& lattice) {
+  const LatticeSpec& spec = lattice.spec;
+  // Nav2's format carries poses only: a vertex's trailer state must follow from its pose.
+  for (double k : spec.vertex_curvatures) {
+    if (k != 0.0) {
+      throw InputError(spec.name, "vertex_curvatures", std::to_string(k),
+                       "Nav2's lattice format carries poses only: every vertex state must be the straight one");
+    }
+  }
+  const double two_pi = 2.0 * std::numbers::pi;
+  auto positive = [two_pi](double a) {
+    a = std::fmod(a, two_pi);
+    return a < 0.0 ? a + two_pi : a;
+  };
+  // Nav2 lists the headings in increasing angle; ours are in spec order.
+  const int count = static_cast<int>(spec.headings.size());
+  std::vector<int> order(static_cast<std::size_t>(count));
+  for (int k = 0; k < count; ++k) order[static_cast<std::size_t>(k)] = k;
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return positive(spec.heading_angle(a)) < positive(spec.heading_angle(b)); });
+  std::vector<int> rank(static_cast<std::size_t>(count));
+  json angles = json::array();
+  for (int r = 0; r < count; ++r) {
+    rank[static_cast<std::size_t>(order[static_cast<std::size_t>(r)])] = r;
+    angles.push_back(positive(spec.heading_angle(order[static_cast<std::size_t>(r)])));
+  }
+  json primitives = json::array();
+  for (const Primitive& p : lattice.primitives) {
+    if (p.direction < 0) continue;  // Nav2 reverses forward primitives itself (allow_reverse_expansion)
+    json poses = json::array();
+    double length = 0.0;
+    for (std::size_t i = 0; i < p.z.size(); ++i) {
+      const Eigen::VectorXd& z = p.z[i];  // (x, y, theta) of the last axle first
+      if (i > 0) length += std::hypot(z(0) - p.z[i - 1](0), z(1) - p.z[i - 1](1));
+      poses.push_back({z(0), z(1), positive(z(2))});
+    }
+    const double turn = std::remainder(spec.heading_angle(p.end.heading) - spec.heading_angle(p.start.heading), two_pi);
+    const bool straight = p.start.heading == p.end.heading && p.end.iy * spec.headings[static_cast<std::size_t>(p.start.heading)][0] ==
+                                                              p.end.ix * spec.headings[static_cast<std::size_t>(p.start.heading)][1];
+    primitives.push_back({{"trajectory_id", primitives.size()},
+                          {"trailercert_id", p.id},
+                          {"start_angle_index", rank[static_cast<std::size_t>(p.start.heading)]},
+                          {"end_angle_index", rank[static_cast<std::size_t>(p.end.heading)]},
+                          {"left_turn", turn > 0.0},
+                          {"trajectory_radius", 0.0},  // not a circular arc: a general curve
+                          {"trajectory_length", length},
+                          {"arc_length", straight ? 0.0 : length},
+                          {"straight_length", straight ? length : 0.0},
+                          {"poses", poses}});
+  }
+  const VehicleGeometry& v = lattice.vehicle;
+  json doc = {{"version", 1.0},
+              {"lattice_metadata",
+               {{"motion_model", "ackermann"},
+                {"turning_radius", v.truck.wheelbase / std::tan(spec.max_steering_angle > 0.0 ? spec.max_steering_angle
+                                                                                              : v.truck.max_steering_angle)},
+                {"grid_resolution", spec.resolution},
+                {"stopping_threshold", 5},
+                {"num_of_headings", count},
+                {"heading_angles", angles},
+                {"number_of_trajectories", primitives.size()},
+                {"generator", "trailercert lattice build --nav2 (poses of the last trailer's axle)"}}},
+              {"primitives", primitives}};
+  return doc.dump(1) + "\n";
 }
 
 }  // namespace trailercert::lattice

@@ -515,6 +515,33 @@ TEST(Files, BadConstraintsNameTheField) {
   EXPECT_EQ(field_of([&] { lat::parse_constraints(R"({"min_dwell": -1})", "c", l); }), "min_dwell");
 }
 
+TEST(Files, Nav2ExportCarriesTheForwardPrimitives) {
+  const lat::Lattice& l = tiny();
+  const nlohmann::json j = nlohmann::json::parse(lat::lattice_to_nav2_json(l));
+  const nlohmann::json& meta = j["lattice_metadata"];
+  EXPECT_EQ(meta["num_of_headings"], l.spec.headings.size());
+  const auto forward = std::count_if(l.primitives.begin(), l.primitives.end(), [](const auto& p) { return p.direction > 0; });
+  ASSERT_EQ(j["primitives"].size(), static_cast<std::size_t>(forward));
+  EXPECT_EQ(meta["number_of_trajectories"], forward);
+  // Headings in increasing angle in [0, 2 pi); each primitive's poses are its samples, and its
+  // end pose has the end heading of its index.
+  const nlohmann::json& angles = meta["heading_angles"];
+  for (std::size_t k = 1; k < angles.size(); ++k) EXPECT_LT(angles[k - 1].get<double>(), angles[k].get<double>());
+  for (const nlohmann::json& m : j["primitives"]) {
+    const lat::Primitive& p = l.primitives[m["trailercert_id"].get<std::size_t>()];
+    ASSERT_EQ(m["poses"].size(), p.z.size());
+    EXPECT_DOUBLE_EQ(m["poses"].back()[0].get<double>(), p.z.back()(0));
+    EXPECT_DOUBLE_EQ(m["poses"].back()[1].get<double>(), p.z.back()(1));
+    const double end = angles[m["end_angle_index"].get<std::size_t>()].get<double>();
+    EXPECT_NEAR(std::remainder(m["poses"].back()[2].get<double>() - end, 2.0 * std::numbers::pi), 0.0, 1e-9);
+    EXPECT_GT(m["trajectory_length"].get<double>(), 0.0);
+  }
+  // Curved vertex states cannot be carried.
+  lat::Lattice curved = l;
+  curved.spec.vertex_curvatures.push_back(0.05);
+  EXPECT_THROW((void)lat::lattice_to_nav2_json(curved), InputError);
+}
+
 TEST(Files, ShippedSpecAndScenariosParse) {
   const std::string root = TRAILERCERT_SOURCE_DIR;
   const auto spec = lat::load_spec(root + "/lattices/specs/default.yaml");

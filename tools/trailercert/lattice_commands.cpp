@@ -15,7 +15,7 @@ namespace {
 namespace lat = trailercert::lattice;
 
 struct BuildCommand {
-  std::string vehicle, spec, out, cache, svg;
+  std::string vehicle, spec, out, cache, svg, nav2;
   bool json = false, allow_failures = false, verbose = false;
 };
 
@@ -44,8 +44,11 @@ int run_build(const BuildCommand& c) {
   }
   const bool failed = !report.failures.empty();
   if (!failed || c.allow_failures) {
+    // Every output is made before any is written: an export that cannot be made writes nothing.
+    const std::string nav2 = c.nav2.empty() ? std::string() : lat::lattice_to_nav2_json(lattice);
     lat::write_file_atomically(c.out, lat::lattice_to_json(lattice));
     if (!c.svg.empty()) lat::write_file_atomically(c.svg, lat::primitives_to_svg(lattice));
+    if (!c.nav2.empty()) lat::write_file_atomically(c.nav2, nav2);
   }
   if (c.json) {
     print_json({{"lattice", (!failed || c.allow_failures) ? nlohmann::json(c.out) : nlohmann::json(nullptr)},
@@ -129,6 +132,7 @@ void add_lattice_commands(CLI::App& app, int& exit_code) {
   build->add_option("--out", b->out, "lattice JSON to write")->required();
   build->add_option("--cache", b->cache, "cache directory of solved OCPs (a hit skips Ipopt)");
   build->add_option("--svg", b->svg, "also draw the primitives from one octant of start headings");
+  build->add_option("--nav2", b->nav2, "also export the forward primitives as Nav2 lattice JSON (straight vertex states only)");
   build->add_flag("--allow-failures", b->allow_failures, "write the lattice even if some OCPs failed (still exit 1)");
   build->add_flag("--verbose", b->verbose, "Ipopt's iteration log");
   build->add_flag("--json", b->json, "machine-readable summary on stdout");

@@ -36,6 +36,8 @@
 
 #include <Eigen/Core>
 
+#include "trailercert/certificate_format.hpp"
+
 #include "trailercert/models/input_error.hpp"
 #include "trailercert/models/vehicle.hpp"
 
@@ -294,7 +296,14 @@ std::string plan_to_svg(const Lattice& lattice, const Scenario& scenario, const 
 // All primitives from the representative headings, drawn at the origin.
 std::string primitives_to_svg(const Lattice& lattice);
 
-// Writes to a temporary file in the same directory and renames it over `path`.
-void write_file_atomically(const std::filesystem::path& path, const std::string& contents);
+// Nav2's state-lattice primitive file (nav2_smac_planner's lattice JSON) for the forward
+// primitives: the poses of the last trailer's axle, headings in increasing angle.  Nav2 knows
+// nothing of the trailers, so only a lattice whose vertex states are all the straight one can be
+// carried (InputError otherwise); Nav2 must not use its analytic (Reeds-Shepp) expansion, which
+// ignores the trailers.  SBPL's .mprim is not offered: it assumes uniformly spaced headings.
+std::string lattice_to_nav2_json(const Lattice& lattice);
+
+// Writes a temporary file, then renames it over `path` (the certificate format's writer).
+using certificate::write_file_atomically;
 
 }  // namespace trailercert::lattice
