@@ -261,6 +261,15 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
   };
   sc.start = pose("start");
   sc.goal = pose("goal");
+  // Coordinates become grid cells (ints) in the planner: keep them far from overflow.
+  constexpr double kMaxCoordinate = 1e6;  // [m]
+  for (const auto& [key, q] : {std::pair{"start", sc.start}, std::pair{"goal", sc.goal}}) {
+    for (const auto& [axis, value] : {std::pair{"x", q.x}, std::pair{"y", q.y}}) {
+      if (std::abs(value) > kMaxCoordinate) {
+        throw InputError(source, std::string(key) + "." + axis, std::to_string(value), "must lie within 1e6 m of the origin");
+      }
+    }
+  }
   if (j.contains("obstacles")) {
     const json& obs = f.array(j, "obstacles", "");
     for (std::size_t i = 0; i < obs.size(); ++i) {
@@ -273,6 +282,10 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
           throw InputError(source, p + "[" + std::to_string(k) + "]", pt.dump(), "must be [x, y] with numbers");
         }
         poly.push_back({pt[0].get<double>(), pt[1].get<double>()});
+        if (!std::isfinite(poly.back()[0]) || !std::isfinite(poly.back()[1]) || std::abs(poly.back()[0]) > kMaxCoordinate ||
+            std::abs(poly.back()[1]) > kMaxCoordinate) {
+          throw InputError(source, p + "[" + std::to_string(k) + "]", pt.dump(), "must be finite and within 1e6 m of the origin");
+        }
       }
       // Convex (the separating-axis test needs it), either orientation, non-degenerate.
       int sign = 0;
@@ -355,7 +368,7 @@ Constraints load_constraints(const std::filesystem::path& file, const Lattice& l
 // ---------------------------------------------------------------------------------------------
 // Bodies and collision
 
-std::vector<std::array<std::array<double, 2>, 4>> body_rectangles(const Lattice& lattice, const Eigen::VectorXd& z) {
+std::vector<std::array<double, 3>> body_poses(const Lattice& lattice, const Eigen::VectorXd& z) {
   const VehicleGeometry& v = lattice.vehicle;
   const std::size_t n = v.num_trailers();
   // Axle poses from the last trailer forwards: theta_{i-1} = theta_i + beta_i, the hitch at
@@ -369,13 +382,20 @@ std::vector<std::array<std::array<double, 2>, 4>> body_rectangles(const Lattice&
     const double hx = p[0] + v.length(i) * std::cos(p[2]), hy = p[1] + v.length(i) * std::sin(p[2]);
     pose[i - 2] = {hx + v.hitch_offset(i - 1) * std::cos(th), hy + v.hitch_offset(i - 1) * std::sin(th), th};
   }
+  return pose;
+}
+
+std::vector<std::array<std::array<double, 2>, 4>> body_rectangles(const Lattice& lattice, const Eigen::VectorXd& z,
+                                                                   const std::vector<double>& inflate) {
+  const std::vector<std::array<double, 3>> pose = body_poses(lattice, z);
   std::vector<std::array<std::array<double, 2>, 4>> out;
-  for (std::size_t b = 0; b < lattice.spec.bodies.size() && b <= n; ++b) {
+  for (std::size_t b = 0; b < lattice.spec.bodies.size() && b < pose.size(); ++b) {
     const BodyShape& s = lattice.spec.bodies[b];
     const auto& p = pose[b];
-    const double c = std::cos(p[2]), sn = std::sin(p[2]), w = 0.5 * s.width;
+    const double m = b < inflate.size() ? inflate[b] : 0.0;
+    const double c = std::cos(p[2]), sn = std::sin(p[2]), w = 0.5 * s.width + m;
     auto pt = [&](double a, double l) { return std::array<double, 2>{p[0] + a * c - l * sn, p[1] + a * sn + l * c}; };
-    out.push_back({pt(s.front, w), pt(-s.rear, w), pt(-s.rear, -w), pt(s.front, -w)});
+    out.push_back({pt(s.front + m, w), pt(-s.rear - m, w), pt(-s.rear - m, -w), pt(s.front + m, -w)});
   }
   return out;
 }

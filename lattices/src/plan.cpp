@@ -23,6 +23,24 @@ struct Rect {
   double xmin, ymin, xmax, ymax;
 };
 
+std::vector<double> sample_inflation(const Lattice& lattice, const Primitive& p) {
+  std::vector<double> inflate(lattice.spec.bodies.size(), 0.0);
+  std::vector<double> reach(lattice.spec.bodies.size(), 0.0);
+  for (std::size_t b = 0; b < reach.size(); ++b) {
+    const BodyShape& s = lattice.spec.bodies[b];
+    reach[b] = std::hypot(std::max(s.front, s.rear), 0.5 * s.width);
+  }
+  for (std::size_t i = 1; i < p.z.size(); ++i) {
+    const auto a = body_poses(lattice, p.z[i - 1]), c = body_poses(lattice, p.z[i]);
+    for (std::size_t b = 0; b < inflate.size() && b < a.size(); ++b) {
+      const double step = std::hypot(c[b][0] - a[b][0], c[b][1] - a[b][1]) +
+                          reach[b] * std::abs(std::remainder(c[b][2] - a[b][2], 2.0 * std::numbers::pi));
+      inflate[b] = std::max(inflate[b], 0.5 * 1.05 * step + 1e-6);
+    }
+  }
+  return inflate;
+}
+
 Rect make_rect(const std::array<std::array<double, 2>, 4>& c, double dx, double dy) {
   Rect r;
   r.xmin = r.ymin = 1e300;
@@ -111,9 +129,14 @@ Planner::Planner(const Lattice& lattice, PlanOptions options) : lattice_(lattice
     auto& pr = data_->rects[static_cast<std::size_t>(p.id)];
     auto& box = data_->swept_box[static_cast<std::size_t>(p.id)];
     box = {1e300, 1e300, -1e300, -1e300};
+    // Between two samples a point of body b travels at most |d axle| + r_b |d theta| (r_b: its
+    // farthest corner from the axle), so every intermediate body lies within half of that of the
+    // body at one of the two samples: each sample's rectangle is grown by half the largest such
+    // step (5 % over the chord, which underestimates the arc by a second-order term).
+    const std::vector<double> inflate = sample_inflation(lattice, p);
     for (const auto& z : p.z) {
       std::vector<Rect> bodies;
-      for (const auto& c : body_rectangles(lattice, z)) {
+      for (const auto& c : body_rectangles(lattice, z, inflate)) {
         bodies.push_back(make_rect(c, 0.0, 0.0));
         box = {std::min(box[0], bodies.back().xmin), std::min(box[1], bodies.back().ymin),
                std::max(box[2], bodies.back().xmax), std::max(box[3], bodies.back().ymax)};
@@ -126,21 +149,23 @@ Planner::Planner(const Lattice& lattice, PlanOptions options) : lattice_(lattice
   const int R = options_.heuristic_radius;
   const int W = 2 * R + 1;
   table_.assign(static_cast<std::size_t>(H), {});
+  // Every start heading gets its own table: a loaded lattice need not be closed under the
+  // symmetries (reduction or editing can break that), and an admissible heuristic may not assume it.
   for (int k = 0; k < H; ++k) {
-    if (data_->classes.representative[static_cast<std::size_t>(k)] != k) continue;
     table_[static_cast<std::size_t>(k)].resize(static_cast<std::size_t>(V));
     for (int v = 0; v < V; ++v) {
-      std::vector<float>& dist = table_[static_cast<std::size_t>(k)][static_cast<std::size_t>(v)];
-      dist.assign(static_cast<std::size_t>(W) * static_cast<std::size_t>(W) * static_cast<std::size_t>(H * V), kUnreached);
+      // Dijkstra in double; the table keeps floats, each rounded down (admissible).
+      const std::size_t size = static_cast<std::size_t>(W) * static_cast<std::size_t>(W) * static_cast<std::size_t>(H * V);
+      std::vector<double> exact(size, std::numeric_limits<double>::infinity());
       using Item = std::pair<double, std::size_t>;
       std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
       const std::size_t s = table_index(0, 0, k, v);
-      dist[s] = 0.0F;
+      exact[s] = 0.0;
       open.push({0.0, s});
       while (!open.empty()) {
         const auto [d, i] = open.top();
         open.pop();
-        if (d > static_cast<double>(dist[i])) continue;
+        if (d > exact[i]) continue;
         const int st = static_cast<int>(i % static_cast<std::size_t>(V));
         const int hd = static_cast<int>((i / static_cast<std::size_t>(V)) % static_cast<std::size_t>(H));
         const std::size_t cell = i / static_cast<std::size_t>(V * H);
@@ -152,15 +177,19 @@ Planner::Planner(const Lattice& lattice, PlanOptions options) : lattice_(lattice
           if (nx * nx + ny * ny > R * R) continue;
           const std::size_t j = table_index(nx, ny, p.end.heading, p.end.state);
           const double nd = d + p.cost;
-          if (nd < static_cast<double>(dist[j])) {
-            dist[j] = static_cast<float>(nd);
+          if (nd < exact[j]) {
+            exact[j] = nd;
             open.push({nd, j});
           }
         }
       }
-      // float rounding must not make the table inadmissible: round down.
-      for (float& f : dist) {
-        if (f != kUnreached) f = std::nextafter(f, 0.0F);
+      std::vector<float>& dist = table_[static_cast<std::size_t>(k)][static_cast<std::size_t>(v)];
+      dist.assign(size, kUnreached);
+      for (std::size_t i = 0; i < size; ++i) {
+        if (!std::isfinite(exact[i])) continue;
+        float f = static_cast<float>(exact[i]);
+        if (static_cast<double>(f) > exact[i]) f = std::nextafter(f, 0.0F);
+        dist[i] = f;
       }
     }
   }
@@ -169,18 +198,13 @@ Planner::Planner(const Lattice& lattice, PlanOptions options) : lattice_(lattice
 
 double Planner::heuristic(const Vertex& from, const Vertex& to) const {
   const double res = lattice_.spec.resolution;
-  const int dxi = to.ix - from.ix, dyi = to.iy - from.iy;
+  const int dxi = to.ix - from.ix, dyi = to.iy - from.iy;  // in range: scenarios are bounded (kMaxCells)
   const double dist = std::hypot(dxi, dyi) * res;
   const double euclid = rho_ * dist;
   const int R = options_.heuristic_radius;
-  if (dxi * dxi + dyi * dyi > R * R) return euclid;
-  const Symmetry& g = data_->classes.to_rep[static_cast<std::size_t>(from.heading)];
-  const int rep = data_->classes.representative[static_cast<std::size_t>(from.heading)];
-  const auto d = g.apply(std::array<int, 2>{dxi, dyi});
-  const auto& hm = data_->classes.heading_map[static_cast<std::size_t>(from.heading)];
-  const auto& sm = data_->classes.state_map[static_cast<std::size_t>(from.heading)];
-  const float t = table_[static_cast<std::size_t>(rep)][static_cast<std::size_t>(sm[static_cast<std::size_t>(from.state)])]
-                        [table_index(d[0], d[1], hm[static_cast<std::size_t>(to.heading)], sm[static_cast<std::size_t>(to.state)])];
+  if (std::hypot(dxi, dyi) > R) return euclid;
+  const float t = table_[static_cast<std::size_t>(from.heading)][static_cast<std::size_t>(from.state)]
+                        [table_index(dxi, dyi, to.heading, to.state)];
   // The table is exact for paths that stay within the radius R; a path that leaves it reaches
   // a vertex at distance > R res and comes back, so it costs at least rho (2 R res - |d|).
   const double outside = rho_ * (2.0 * R * res - dist);
@@ -225,6 +249,14 @@ PlanResult Planner::plan(const Scenario& sc, const Constraints& constraints) con
   const LatticeSpec& spec = lattice_.spec;
   const double res = spec.resolution;
   PlanResult out;
+  // Grid cells are ints and their squares are taken in doubles: 10^7 cells is far from overflow.
+  for (const auto& [key, value] : {std::pair{"start.x", sc.start.x}, std::pair{"start.y", sc.start.y},
+                                   std::pair{"goal.x", sc.goal.x}, std::pair{"goal.y", sc.goal.y}}) {
+    if (!(std::abs(value / res) <= 1e7)) {
+      throw InputError("<scenario>", key, std::to_string(value),
+                       "must lie within 10^7 grid cells (" + std::to_string(1e7 * res) + " m) of the origin");
+    }
+  }
   // Workspace: the scenario's bounds, or the box around start, goal and obstacles plus 40 m.
   std::array<double, 4> bounds{};
   if (sc.bounds) {

@@ -342,18 +342,27 @@ TEST(Planner, HeuristicIsAdmissibleInFreeSpace) {
   lat::PlanOptions o;
   o.use_heuristic = false;
   const lat::Planner dijkstra(l, o);
+  // From every start heading class (the table is built for representatives and mapped by
+  // symmetry), to random goals: the heuristic never exceeds the true cost, and A* is optimal.
   std::mt19937 rng(7);
   std::uniform_int_distribution<int> cell(-20, 20), heading(0, 7);
-  for (int trial = 0; trial < 4; ++trial) {
+  int checked = 0;
+  for (int trial = 0; trial < 24; ++trial) {
     lat::Scenario sc;
-    sc.start = {0, 0, 0};
-    const int h = 2 * heading(rng);  // the tiny lattice reaches the even headings
+    const int h0 = 2 * (trial % 8);  // the tiny lattice reaches the even headings
+    sc.start = {0, 0, l.spec.heading_angle(h0)};
+    const int h = 2 * heading(rng);
     sc.goal = {static_cast<double>(cell(rng)), static_cast<double>(cell(rng)), l.spec.heading_angle(h)};
     sc.bounds = std::array<double, 4>{-36, -36, 36, 36};
     const lat::PlanResult d = dijkstra.plan(sc);
     if (!d.found) continue;
+    ++checked;
     EXPECT_LE(astar.heuristic(d.vertices.front(), d.vertices.back()), d.cost + 1e-9) << trial;
+    const lat::PlanResult a = astar.plan(sc);
+    ASSERT_TRUE(a.found) << trial;
+    EXPECT_NEAR(a.cost, d.cost, 1e-9) << trial;
   }
+  EXPECT_GE(checked, 12);
 }
 
 TEST(Planner, UnreachableGoalIsReported) {

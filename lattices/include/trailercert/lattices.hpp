@@ -284,9 +284,12 @@ class Planner {
   std::size_t table_index(int dx, int dy, int heading, int state) const;
 };
 
-// Oriented rectangles of every body (truck first) at state z (rigid-body poses from the joint
-// angles), as four corners each.
-std::vector<std::array<std::array<double, 2>, 4>> body_rectangles(const Lattice& lattice, const Eigen::VectorXd& z);
+// Axle poses (x, y, theta) of every body, truck first, at state z (from the joint angles).
+std::vector<std::array<double, 3>> body_poses(const Lattice& lattice, const Eigen::VectorXd& z);
+// Oriented rectangles of every body (truck first) at state z, as four corners each, each grown by
+// inflate[b] on every side (none when inflate is empty).
+std::vector<std::array<std::array<double, 2>, 4>> body_rectangles(const Lattice& lattice, const Eigen::VectorXd& z,
+                                                                   const std::vector<double>& inflate = {});
 // Separating-axis test of two convex polygons.
 bool convex_intersect(const Polygon& a, const Polygon& b);
 
