@@ -419,6 +419,7 @@ TEST(Planner, ConstraintsAreObeyedAndPlansStayOptimalAmongThem) {
   ASSERT_TRUE(cons_d.found);
   EXPECT_NEAR(cons.cost, cons_d.cost, 1e-9);  // optimal among the plans that obey them
   EXPECT_GE(cons.cost, free.cost - 1e-9);
+  EXPECT_NE(cons.primitives, free.primitives);  // the constraint binds: the free plan breaks it
   for (std::size_t i = 1; i < cons.primitives.size(); ++i) {
     EXPECT_FALSE(cons.primitives[i - 1] == c.forbidden[0][0] && cons.primitives[i] == c.forbidden[0][1]);
   }
