@@ -7,6 +7,8 @@
 #include <string>
 
 #include <gtest/gtest.h>
+
+#include "cli_run.hpp"
 #include <nlohmann/json.hpp>
 
 namespace {
@@ -15,33 +17,12 @@ namespace fs = std::filesystem;
 const std::string kVehicles = TRAILERCERT_VEHICLES_DIR;
 const std::string kTruck = kVehicles + "/truck-dolly-trailer.yaml";
 
-struct CliRun {
-  int code;
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-fs::path scratch() {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("trailercert-cli-" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
-}
+using trailercert::test::CliRun;
+using trailercert::test::slurp;
+fs::path scratch() { return trailercert::test::scratch("trailercert-cli-"); }
 
 CliRun run(const std::string& args, const std::string& program = TRAILERCERT_CLI) {
-  const fs::path out = scratch() / "stdout", err = scratch() / "stderr";
-  const std::string cmd = program + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+  return trailercert::test::run_program(program, args);
 }
 
 std::string write_vehicle(const std::string& name, const std::string& yaml) {

@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include <gtest/gtest.h>
+
+#include "../cli/cli_run.hpp"
 #include <nlohmann/json.hpp>
 
 namespace {
@@ -16,34 +18,11 @@ const std::string kData = TRAILERCERT_LATTICE_TEST_DATA;
 const std::string kTruck = std::string(TRAILERCERT_VEHICLES_DIR) + "/truck-dolly-trailer.yaml";
 const std::string kRoot = TRAILERCERT_SOURCE_DIR;
 
-struct CliRun {
-  int code;
-  std::string out;
-  std::string err;
-};
+using trailercert::test::CliRun;
+using trailercert::test::slurp;
+fs::path scratch() { return trailercert::test::scratch("trailercert-lattice-cli-"); }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-fs::path scratch() {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("trailercert-lattice-cli-" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
-}
-
-CliRun run(const std::string& args) {
-  const fs::path out = scratch() / "stdout", err = scratch() / "stderr";
-  const std::string cmd = std::string(TRAILERCERT_CLI) + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
-}
+CliRun run(const std::string& args) { return trailercert::test::run_program(TRAILERCERT_CLI, args); }
 
 std::string write(const std::string& name, const std::string& text) {
   const fs::path p = scratch() / name;
