@@ -107,8 +107,15 @@ std::vector<Interval> natural_jacobian_enclosure(const VehicleGeometry& vehicle,
 
 std::vector<Interval> jacobian_enclosure(const VehicleGeometry& vehicle, int direction, const std::vector<double>& lo,
                                          const std::vector<double>& hi, std::vector<Dual<Interval>>* gradients) {
-  const std::size_t dim = lo.size();
   std::vector<Interval> result = natural_jacobian_enclosure(vehicle, direction, lo, hi);
+  refine_by_mean_value(vehicle, direction, lo, hi, result, gradients);
+  return result;
+}
+
+void refine_by_mean_value(const VehicleGeometry& vehicle, int direction, const std::vector<double>& lo,
+                          const std::vector<double>& hi, std::vector<Interval>& natural,
+                          std::vector<Dual<Interval>>* gradients) {
+  const std::size_t dim = lo.size();
   // Gradients over the box: nested duals (outer: error state and input, inner: parameters).
   std::vector<Dual<Interval>> p;
   p.reserve(dim);
@@ -120,20 +127,20 @@ std::vector<Interval> jacobian_enclosure(const VehicleGeometry& vehicle, int dir
     centre[i] = Interval(lo[i] + 0.5 * (hi[i] - lo[i]));
     finite_centre = finite_centre && std::isfinite(centre[i].lo());
   }
-  if (gradients != nullptr) *gradients = graded;
   // A box too wide for its centre to be a double has no mean-value form: the natural one stands.
-  if (!finite_centre) return result;
-  const std::vector<Interval> at_centre = error_jacobian_entries(vehicle, direction, nominal_at(vehicle, centre));
-  for (std::size_t k = 0; k < result.size(); ++k) {
-    Interval mv = at_centre[k];
-    for (std::size_t i = 0; i < dim; ++i) {
-      mv = mv + graded[k].derivative(i) * (Interval(lo[i], hi[i]) - centre[i]);  // X_i - c_i, rounded outwards
+  if (finite_centre) {
+    const std::vector<Interval> at_centre = error_jacobian_entries(vehicle, direction, nominal_at(vehicle, centre));
+    for (std::size_t k = 0; k < natural.size(); ++k) {
+      Interval mv = at_centre[k];
+      for (std::size_t i = 0; i < dim; ++i) {
+        mv = mv + graded[k].derivative(i) * (Interval(lo[i], hi[i]) - centre[i]);  // X_i - c_i, rounded outwards
+      }
+      const double l = std::max(natural[k].lo(), mv.lo()), h = std::min(natural[k].hi(), mv.hi());
+      if (!(l <= h)) throw std::logic_error("jacobian enclosure: disjoint enclosures of one entry (an unsound interval operation)");
+      natural[k] = Interval(l, h);
     }
-    const double l = std::max(result[k].lo(), mv.lo()), h = std::min(result[k].hi(), mv.hi());
-    if (!(l <= h)) throw std::logic_error("jacobian enclosure: disjoint enclosures of one entry (an unsound interval operation)");
-    result[k] = Interval(l, h);
   }
-  return result;
+  if (gradients != nullptr) *gradients = std::move(graded);
 }
 
 }  // namespace trailercert

@@ -113,14 +113,19 @@ struct Claims {
   std::vector<Box> boxes;
   Rationals K, P;
   mpq_class decay_rate, margin_P, margin_v, perturbation_bound;
+  // Least common denominators of P, K and of all vertices' A and B (the exact LMI check's scaling).
+  mpz_class dP, dK, dA, dB;
 };
 
-void limit_denominators(const Rationals& values, const std::string& path) {
-  const std::size_t bits = mpz_sizeinbase(common_denominator(values).get_mpz_t(), 2);
+// The least common denominator of `values`, within the format's limit.
+mpz_class limited_denominator(const Rationals& values, const std::string& path) {
+  mpz_class d = common_denominator(values);
+  const std::size_t bits = mpz_sizeinbase(d.get_mpz_t(), 2);
   if (bits > certificate::kMaxDenominatorBits) {
     throw FormatError(path, "the common denominator of these numbers has " + std::to_string(bits) + " bits; at most " +
                                 std::to_string(certificate::kMaxDenominatorBits) + " are accepted");
   }
+  return d;
 }
 
 VehicleGeometry decode_vehicle(const json& v, const std::string& source) {
@@ -234,15 +239,15 @@ Claims decode(const json& doc, const std::string& source) {
   c.margin_P = exact_at(member(margins, "lyapunov", "margins"), "margins.lyapunov");
   c.margin_v = exact_at(member(margins, "vertices", "margins"), "margins.vertices");
   c.perturbation_bound = exact_at(member(margins, "perturbation_bound", "margins"), "margins.perturbation_bound");
-  limit_denominators(c.P, "lyapunov.P");
-  limit_denominators(c.K, "controller.K");
+  c.dP = limited_denominator(c.P, "lyapunov.P");
+  c.dK = limited_denominator(c.K, "controller.K");
   Rationals all_A, all_B;
   for (const Rationals& v : c.vertices) {
     all_A.insert(all_A.end(), v.begin(), v.begin() + static_cast<std::ptrdiff_t>(c.nx * c.nx));
     all_B.insert(all_B.end(), v.begin() + static_cast<std::ptrdiff_t>(c.nx * c.nx), v.end());
   }
-  limit_denominators(all_A, "ldi.vertices[*].A");
-  limit_denominators(all_B, "ldi.vertices[*].B");
+  c.dA = limited_denominator(all_A, "ldi.vertices[*].A");
+  c.dB = limited_denominator(all_B, "ldi.vertices[*].B");
   return c;
 }
 
@@ -355,13 +360,7 @@ std::optional<ClaimFailure> check_vertex_lmis(const Claims& c) {
   if (sgn(c.decay_rate) <= 0) return ClaimFailure{"vertex-lmi", "decay_rate", "the decay rate must be > 0"};
   if (sgn(c.margin_v) <= 0) return ClaimFailure{"vertex-lmi", "margins.vertices", "the margin must be > 0"};
   const std::size_t n = c.nx;
-  Rationals all_A, all_B;
-  for (const Rationals& v : c.vertices) {
-    all_A.insert(all_A.end(), v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n * n));
-    all_B.insert(all_B.end(), v.begin() + static_cast<std::ptrdiff_t>(n * n), v.end());
-  }
-  const mpz_class dP = common_denominator(c.P), dK = common_denominator(c.K), dA = common_denominator(all_A),
-                  dB = common_denominator(all_B);
+  const mpz_class &dP = c.dP, &dK = c.dK, &dA = c.dA, &dB = c.dB;
   const mpz_class& d_eps = c.decay_rate.get_den();
   const mpz_class& d_m = c.margin_v.get_den();
   const std::vector<mpz_class> Pn = scaled_to_integers(c.P, dP), Kn = scaled_to_integers(c.K, dK);
@@ -379,11 +378,9 @@ std::optional<ClaimFailure> check_vertex_lmis(const Claims& c) {
   }
   std::vector<mpz_class> T(n * n), N(n * n), PB(n);
   for (std::size_t v = 0; v < c.vertices.size(); ++v) {
-    const std::vector<mpz_class> An = scaled_to_integers(Rationals(all_A.begin() + static_cast<std::ptrdiff_t>(v * n * n),
-                                                                   all_A.begin() + static_cast<std::ptrdiff_t>((v + 1) * n * n)),
-                                                         dA);
-    const std::vector<mpz_class> Bn = scaled_to_integers(
-        Rationals(all_B.begin() + static_cast<std::ptrdiff_t>(v * n), all_B.begin() + static_cast<std::ptrdiff_t>((v + 1) * n)), dB);
+    const Rationals& x = c.vertices[v];
+    const std::vector<mpz_class> An = scaled_to_integers(Rationals(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(n * n)), dA);
+    const std::vector<mpz_class> Bn = scaled_to_integers(Rationals(x.begin() + static_cast<std::ptrdiff_t>(n * n), x.end()), dB);
     for (std::size_t i = 0; i < n; ++i) {
       PB[i] = 0;
       for (std::size_t k = 0; k < n; ++k) PB[i] += Pn[i * n + k] * Bn[k];
@@ -491,7 +488,7 @@ std::optional<ClaimFailure> check_enclosure(const Claims& c, const Span& span) {
       bool all = true;
       for (std::size_t e = 0; e < entries && all; ++e) all = fits(e);
       if (all) continue;
-      x = jacobian_enclosure(c.vehicle, c.set.direction, box.lo, box.hi);  // natural and mean-value forms
+      refine_by_mean_value(c.vehicle, c.set.direction, box.lo, box.hi, x);  // natural and mean-value forms
       for (std::size_t e = 0; e < entries; ++e) {
         if (fits(e)) continue;
         const double excess = std::max(lo[e] - x[e].lo(), x[e].hi() - hi[e]);

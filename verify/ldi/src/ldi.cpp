@@ -199,7 +199,7 @@ Proof prove_entry_bounds(const VehicleGeometry& vehicle, const ParameterSet& set
     std::vector<Dual<Interval>> graded;
     for (std::size_t e = 0; e < num_entries; ++e) {
       if (fits(e)) continue;
-      if (graded.empty()) enclosure = jacobian_enclosure(vehicle, set.direction, box.lo, box.hi, &graded);
+      if (graded.empty()) refine_by_mean_value(vehicle, set.direction, box.lo, box.hi, enclosure, &graded);
       if (!fits(e)) {
         pending = static_cast<std::ptrdiff_t>(e);
         break;

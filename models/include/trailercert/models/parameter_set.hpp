@@ -112,6 +112,11 @@ std::vector<Interval> natural_jacobian_enclosure(const VehicleGeometry& vehicle,
 std::vector<Interval> jacobian_enclosure(const VehicleGeometry& vehicle, int direction, const std::vector<double>& lo,
                                          const std::vector<double>& hi,
                                          std::vector<Dual<Interval>>* gradients = nullptr);
+// The second step alone: intersects `natural` (the natural enclosure on [lo, hi], computed by
+// the caller) with the mean-value form, in place.
+void refine_by_mean_value(const VehicleGeometry& vehicle, int direction, const std::vector<double>& lo,
+                          const std::vector<double>& hi, std::vector<Interval>& natural,
+                          std::vector<Dual<Interval>>* gradients = nullptr);
 
 // "A[i][j]" or "B[i][0]" for entry index e of error_jacobian_entries (0-based indices).
 std::string jacobian_entry_name(std::size_t num_states, std::size_t e);
