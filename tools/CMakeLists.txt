@@ -5,9 +5,10 @@ add_executable(trailercert
   trailercert/sdp_commands.cpp
   trailercert/certify_commands.cpp
   trailercert/check_commands.cpp
-  trailercert/lattice_commands.cpp)
+  trailercert/lattice_commands.cpp
+  trailercert/hybrid_commands.cpp)
 target_link_libraries(trailercert PRIVATE trailercert::models trailercert::sdp trailercert::certify trailercert::report
-                      trailercert::check trailercert::lattices CLI11::CLI11 nlohmann_json::nlohmann_json)
+                      trailercert::check trailercert::lattices trailercert::hybrid CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(trailercert PRIVATE TRAILERCERT_VERSION="${PROJECT_VERSION}")
 trailercert_use_build_flags(trailercert)
 install(TARGETS trailercert EXPORT trailercertTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -337,6 +337,13 @@ Constraints parse_constraints(const std::string& text, const std::string& source
     }
     return v.get<int>();
   };
+  // The versioned form `trailercert prune` writes; hand-written files may omit both keys.
+  if (j.contains("format") && j["format"] != "trailercert-constraints") {
+    throw InputError(source, "format", j["format"].dump(), "must be \"trailercert-constraints\"");
+  }
+  if (j.contains("version") && !(j["version"].is_number_integer() && j["version"].get<long>() == 1)) {
+    throw InputError(source, "version", j["version"].dump(), "must be 1 (the only constraints version)");
+  }
   Constraints c;
   if (j.contains("allowed_primitives")) {
     const json& a = j["allowed_primitives"];

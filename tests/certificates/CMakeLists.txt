@@ -29,3 +29,13 @@ add_test(NAME CertificateSchema.ValidatesTheShippedCertificates
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/validate_schema.py
           ${PROJECT_SOURCE_DIR}/docs/certificate.schema.json ${PROJECT_SOURCE_DIR}/certificates/examples)
 set_tests_properties(CertificateSchema.ValidatesTheShippedCertificates PROPERTIES LABELS "fast")
+
+# Hybrid certificates (trailercert-hybrid-certificate): hand-made switched systems and mutations.
+trailercert_add_test(test_check_hybrid
+  SOURCES test_check_hybrid.cpp
+  LIBS trailercert::check nlohmann_json::nlohmann_json
+  LABELS fast)
+add_test(NAME CertificateSchema.ValidatesHybridCertificates
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/validate_hybrid_schema.py
+          ${PROJECT_SOURCE_DIR}/docs/certificate.schema.json ${PROJECT_SOURCE_DIR}/certificates/examples)
+set_tests_properties(CertificateSchema.ValidatesHybridCertificates PROPERTIES LABELS "fast")

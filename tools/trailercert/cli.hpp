@@ -52,4 +52,7 @@ void add_check_commands(CLI::App& app, int& exit_code);
 // Registers `trailercert lattice build | plan`.
 void add_lattice_commands(CLI::App& app, int& exit_code);
 
+// Registers `trailercert prune` (the hybrid system).
+void add_hybrid_commands(CLI::App& app, int& exit_code);
+
 }  // namespace trailercert::cli

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   cli::add_certify_commands(app, exit_code);
   cli::add_check_commands(app, exit_code);
   cli::add_lattice_commands(app, exit_code);
+  cli::add_hybrid_commands(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -7,25 +7,21 @@
 #include <algorithm>
 #include <chrono>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <unordered_set>
 
+#include "check_internal.hpp"
 #include "exact.hpp"
 #include "trailercert/certificate_format.hpp"
 #include "trailercert/models/input_error.hpp"
 #include "trailercert/models/parameter_set.hpp"
 
 namespace trailercert::check {
-namespace {
+namespace detail {
 
 using certificate::FormatError;
 using nlohmann::json;
-using Rationals = std::vector<mpq_class>;
-
-// A claim that does not hold: which claim, where, and why (with by how much).
-struct ClaimFailure {
-  std::string claim, where, detail;
-};
 
 std::string number_text(double v) {
   std::ostringstream os;
@@ -59,11 +55,6 @@ mpq_class exact_at(const json& v, const std::string& path) {
   return parse_exact(v.get_ref<const std::string&>(), path);
 }
 
-double double_at(const json& v, const std::string& path) {
-  if (!v.is_string()) throw FormatError(path, std::string("must be a hex-float string, not ") + v.type_name());
-  return parse_exact_double(v.get_ref<const std::string&>(), path);
-}
-
 const json& array_at(const json& v, const std::string& path, std::size_t size) {
   if (!v.is_array()) throw FormatError(path, std::string("must be an array, not ") + v.type_name());
   if (size != 0 && v.size() != size) {
@@ -72,13 +63,6 @@ const json& array_at(const json& v, const std::string& path, std::size_t size) {
   return v;
 }
 
-std::vector<double> doubles_at(const json& v, const std::string& path, std::size_t size) {
-  std::vector<double> out;
-  for (std::size_t i = 0; i < array_at(v, path, size).size(); ++i) out.push_back(double_at(v[i], item(path, i)));
-  return out;
-}
-
-// A rows x cols matrix appended row-major to `out`.
 void matrix_at(const json& v, const std::string& path, std::size_t rows, std::size_t cols, Rationals& out) {
   array_at(v, path, rows);
   for (std::size_t i = 0; i < rows; ++i) {
@@ -96,6 +80,33 @@ int integer_at(const json& v, const std::string& path) {
     throw FormatError(path, v.dump() + " is not a version number (an integer from 0 to 1000000, written without a sign)");
   }
   return static_cast<int>(v.get<std::uint64_t>());
+}
+
+mpz_class limited_denominator(const Rationals& values, const std::string& path) {
+  mpz_class d = common_denominator(values);
+  const std::size_t bits = mpz_sizeinbase(d.get_mpz_t(), 2);
+  if (bits > certificate::kMaxDenominatorBits) {
+    throw FormatError(path, "the common denominator of these numbers has " + std::to_string(bits) + " bits; at most " +
+                                std::to_string(certificate::kMaxDenominatorBits) + " are accepted");
+  }
+  return d;
+}
+
+}  // namespace detail
+
+namespace {
+
+using namespace detail;
+
+double double_at(const json& v, const std::string& path) {
+  if (!v.is_string()) throw FormatError(path, std::string("must be a hex-float string, not ") + v.type_name());
+  return parse_exact_double(v.get_ref<const std::string&>(), path);
+}
+
+std::vector<double> doubles_at(const json& v, const std::string& path, std::size_t size) {
+  std::vector<double> out;
+  for (std::size_t i = 0; i < array_at(v, path, size).size(); ++i) out.push_back(double_at(v[i], item(path, i)));
+  return out;
 }
 
 struct Box {
@@ -116,17 +127,6 @@ struct Claims {
   // Least common denominators of P, K and of all vertices' A and B (the exact LMI check's scaling).
   mpz_class dP, dK, dA, dB;
 };
-
-// The least common denominator of `values`, within the format's limit.
-mpz_class limited_denominator(const Rationals& values, const std::string& path) {
-  mpz_class d = common_denominator(values);
-  const std::size_t bits = mpz_sizeinbase(d.get_mpz_t(), 2);
-  if (bits > certificate::kMaxDenominatorBits) {
-    throw FormatError(path, "the common denominator of these numbers has " + std::to_string(bits) + " bits; at most " +
-                                std::to_string(certificate::kMaxDenominatorBits) + " are accepted");
-  }
-  return d;
-}
 
 VehicleGeometry decode_vehicle(const json& v, const std::string& source) {
   VehicleGeometry vehicle;
@@ -158,8 +158,8 @@ VehicleGeometry decode_vehicle(const json& v, const std::string& source) {
 Claims decode(const json& doc, const std::string& source) {
   if (!doc.is_object()) throw FormatError("<document>", std::string("must be a JSON object, not ") + doc.type_name());
   if (text_at(member(doc, "format", ""), "format") != certificate::kFormatName) {
-    throw FormatError("format", "\"" + doc["format"].get<std::string>() + "\" is not \"" +
-                                    std::string(certificate::kFormatName) + "\"");
+    throw FormatError("format", "\"" + doc["format"].get<std::string>() + "\" is neither \"" +
+                                    std::string(certificate::kFormatName) + "\" nor \"" + kHybridFormatName + "\"");
   }
   const int version = integer_at(member(doc, "format_version", ""), "format_version");
   if (version != certificate::kFormatVersion) {
@@ -550,43 +550,50 @@ Result check_certificate(std::string_view text, const std::string& source) {
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return out;
   };
+  auto malformed = [&](const std::string& where, const std::string& detail) {
+    r.verdict = Verdict::malformed;
+    r.claim = "format";
+    r.where = where;
+    r.detail = detail;
+    return finish(r);
+  };
+  // Dispatch on "format": a hybrid certificate, or else the ordinary one (whose decoder
+  // rejects every other format name).
   Claims c;
+  std::shared_ptr<const Hybrid> hybrid;
   try {
-    c = decode(certificate::parse_strict(text), source);
+    const json doc = certificate::parse_strict(text);
+    if (is_hybrid(doc)) {
+      hybrid = decode_hybrid(doc);
+    } else {
+      c = decode(doc, source);
+    }
   } catch (const FormatError& e) {
-    r.verdict = Verdict::malformed;
-    r.claim = "format";
-    r.where = e.field().empty() ? "<document>" : e.field();
-    r.detail = e.what();
-    return finish(r);
+    return malformed(e.field().empty() ? "<document>" : e.field(), e.what());
   } catch (const std::exception& e) {  // e.g. std::bad_alloc or a GMP limit
-    r.verdict = Verdict::malformed;
-    r.claim = "format";
-    r.where = "<document>";
-    r.detail = std::string("cannot be read: ") + e.what();
-    return finish(r);
+    return malformed("<document>", std::string("cannot be read: ") + e.what());
   }
-  r.vehicle = c.vehicle.name;
-  r.direction = c.set.direction > 0 ? "forward" : "backward";
-  r.states = c.nx;
-  r.vertices = c.vertices.size();
-  r.boxes = c.boxes.size();
-  Span span;
   std::optional<ClaimFailure> failure;
   try {
-    failure = check_vertices(c, span);
-    r.varying_entries = span.varying.size();
-    if (!failure) failure = check_lyapunov(c);
-    if (!failure) failure = check_perturbation(c);
-    if (!failure) failure = check_vertex_lmis(c);
-    if (!failure) failure = check_coverage(c);
-    if (!failure) failure = check_enclosure(c, span);
+    if (hybrid) {
+      failure = check_hybrid(*hybrid, r);
+    } else {
+      r.vehicle = c.vehicle.name;
+      r.direction = c.set.direction > 0 ? "forward" : "backward";
+      r.states = c.nx;
+      r.vertices = c.vertices.size();
+      r.boxes = c.boxes.size();
+      Span span;
+      failure = check_vertices(c, span);
+      r.varying_entries = span.varying.size();
+      if (!failure) failure = check_lyapunov(c);
+      if (!failure) failure = check_perturbation(c);
+      if (!failure) failure = check_vertex_lmis(c);
+      if (!failure) failure = check_coverage(c);
+      if (!failure) failure = check_enclosure(c, span);
+    }
   } catch (const std::exception& e) {  // out of memory: no verdict on the claims
-    r.verdict = Verdict::malformed;
-    r.claim = "format";
-    r.where = "<document>";
-    r.detail = std::string("cannot be checked: ") + e.what();
-    return finish(r);
+    return malformed("<document>", std::string("cannot be checked: ") + e.what());
   }
   if (failure) {
     r.verdict = Verdict::invalid;

@@ -23,6 +23,9 @@ std::string xml_escape(const std::string& s) {
   return out;
 }
 
+// A decoded hybrid certificate (its counts are reported instead of the LDI's).
+bool is_hybrid(const Result& r) { return r.verdict != Verdict::malformed && r.direction == "hybrid"; }
+
 }  // namespace
 
 const char* to_string(Verdict verdict) {
@@ -37,7 +40,10 @@ const char* to_string(Verdict verdict) {
 std::string Result::Summary() const {
   std::ostringstream os;
   os << source << ": " << to_string(verdict);
-  if (verdict == Verdict::valid) {
+  if (verdict == Verdict::valid && is_hybrid(*this)) {
+    os << " (" << vehicle << ", hybrid; " << modes << " modes, " << nodes << " nodes, " << edges << " edge LMIs, "
+       << seconds << " s)";
+  } else if (verdict == Verdict::valid) {
     os << " (" << vehicle << ", " << direction << "; " << vertices << " vertices, " << boxes << " boxes, "
        << seconds << " s)";
   } else if (verdict == Verdict::invalid) {
@@ -62,7 +68,10 @@ nlohmann::json to_json(const std::vector<Result>& results) {
   for (const Result& r : results) {
     nlohmann::json j = {{"file", r.source}, {"verdict", to_string(r.verdict)}, {"seconds", r.seconds}};
     if (r.verdict != Verdict::valid) j.update({{"claim", r.claim}, {"where", r.where}, {"detail", r.detail}});
-    if (r.verdict != Verdict::malformed) {
+    if (is_hybrid(r)) {
+      j.update({{"vehicle", r.vehicle}, {"direction", r.direction}, {"states", r.states}, {"modes", r.modes},
+                {"nodes", r.nodes}, {"edges", r.edges}});
+    } else if (r.verdict != Verdict::malformed) {
       j.update({{"vehicle", r.vehicle}, {"direction", r.direction}, {"states", r.states}, {"vertices", r.vertices},
                 {"varying_entries", r.varying_entries}, {"boxes", r.boxes}});
     }
@@ -89,8 +98,13 @@ std::string to_junit(const std::vector<Result>& results) {
     if (r.verdict != Verdict::valid) {
       const char* tag = r.verdict == Verdict::invalid ? "failure" : "error";
       os << "\n    <" << tag << " type=\"" << xml_escape(r.claim) << "\" message=\"" << xml_escape(r.where)
-         << "\">" << xml_escape(r.detail) << "</" << tag << ">\n  ";
+         << "\">" << xml_escape(r.detail) << "</" << tag << ">";
     }
+    if (is_hybrid(r)) {
+      os << "\n    <system-out>hybrid: " << r.modes << " modes, " << r.nodes << " nodes, " << r.edges
+         << " edge LMIs</system-out>";
+    }
+    if (r.verdict != Verdict::valid || is_hybrid(r)) os << "\n  ";
     os << "</testcase>\n";
   }
   os << "</testsuite>\n</testsuites>\n";

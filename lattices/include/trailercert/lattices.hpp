@@ -239,6 +239,9 @@ struct Constraints {
   std::vector<std::array<int, 2>> forbidden;   // forbidden_successions (i then j)
   int min_dwell = 0;                           // primitives between direction changes
 };
+// The constraints file (JSON, written by `trailercert prune`): {"format": "trailercert-constraints",
+// "version": 1, "allowed_primitives": [...], "forbidden_successions": [[i, j], ...], "min_dwell": N};
+// format and version may be omitted in hand-written files, every other key is optional.
 Constraints parse_constraints(const std::string& text, const std::string& source, const Lattice& lattice);
 Constraints load_constraints(const std::filesystem::path& file, const Lattice& lattice);
 

@@ -63,6 +63,11 @@ bool CertifyOptions::IsValid(std::string* reason) const {
 }
 
 ParameterSet CertifyOptions::parameter_set(const VehicleGeometry& vehicle) const {
+  if (set) {
+    ParameterSet s = *set;
+    s.direction = direction;
+    return s;
+  }
   const std::size_t n = vehicle.num_trailers();
   const double limit = std::min(vehicle.max_curvature(), equilibrium_curvature_limit(vehicle));
   return ParameterSet{direction, max_curvature < 0.0 ? 0.8 * limit : max_curvature,

@@ -15,6 +15,14 @@
 //   "vertex-lmi"    eps > 0, m_v > 0 and, at every vertex, -(Acl' P + P Acl + 2 eps P) - m_v I > 0;
 //   "coverage"      the boxes are the leaves of a midpoint bisection of the parameter box;
 //   "enclosure"     on every box, every entry of (A, B) lies in [min, max over the vertices] +- r.
+//
+// A hybrid certificate ("format": "trailercert-hybrid-certificate": a switched linear system on a
+// lattice's primitives under the planner's rules, with a graph Lyapunov function) has the claims
+//   "rho"           0 < rho < 1;
+//   "lyapunov"      margin_P > 0, and every node's P is symmetric with P - margin_P I > 0;
+//   "graph"         every node an admitted succession needs is in lyapunov.nodes;
+//   "edge-lmi"      margin_edges > 0 and rho^2 P_a - Phi_j' P_b Phi_j - (margin_edges + delta) I > 0
+//                   for every admitted succession (node a, mode j, node b).
 #pragma once
 
 #include <cstddef>
@@ -42,8 +50,10 @@ struct Result {
   std::string detail;          // the reason, with by how much it fails
   // What was checked.
   std::string vehicle;
-  std::string direction;
+  std::string direction;       // "forward", "backward", or "hybrid" for a hybrid certificate
   std::size_t states = 0, vertices = 0, varying_entries = 0, boxes = 0;
+  // Hybrid certificates only: modes (primitives), Lyapunov nodes, distinct edge LMIs proved.
+  std::size_t modes = 0, nodes = 0, edges = 0;
   double seconds = 0.0;
 
   std::string Summary() const;  // one line: "<source>: valid (...)" or "<source>: invalid: ..."

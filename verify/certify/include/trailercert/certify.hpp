@@ -18,6 +18,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,9 @@ struct CertifyOptions {
   std::uint64_t seed = 1;
   bool simulate = true;
   ldi::Options ldi;
+  // When given, the parameter set itself (e.g. one that covers a lattice's primitives,
+  // hybrid::lattice_parameter_set); max_curvature, joint_band and slope_bound are then unused.
+  std::optional<ParameterSet> set;
 
   bool IsValid(std::string* reason = nullptr) const;
   ParameterSet parameter_set(const VehicleGeometry& vehicle) const;
