@@ -1,5 +1,7 @@
 # Tests live under tests/<module>/.  Labels: `fast` (unit tests, also run under ASan+UBSan in CI),
-# `cli` (the command line), `install` (find_package from an installed tree).
+# `slow` (tests that take more than about 30 s under ASan+UBSan: their own executables, run in the
+# Release step of CI only), `cli` (the command line), `install` (find_package from an installed
+# tree), `sdplib` (the SDPLIB accuracy run).
 include(GoogleTest)
 
 function(trailercert_add_test name)

@@ -1,27 +1,22 @@
 // The thesis's LMI problems: example 4.3.3 (the bicycle's path-following LDI with the LQ gain),
-// analysis of a fixed gain, the largest decay rate, the best-conditioned Lyapunov matrix, an
-// infeasible LDI, and a 1,024-vertex box LDI for scale.
+// analysis of a fixed gain, the largest decay rate, the best-conditioned Lyapunov matrix and an
+// infeasible LDI.  The 1,024-vertex box LDI for scale is in test_problems_slow.cpp.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <iostream>
-#include <random>
 
+#include "lmi_test_support.hpp"
 #include "trailercert/lmi.hpp"
 
 namespace trailercert::lmi {
 namespace {
 
 using Eigen::MatrixXd;
-
-double min_of(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
-double min_eig(const MatrixXd& m) {
-  return Eigen::SelfAdjointEigenSolver<MatrixXd>(0.5 * (m + m.transpose())).eigenvalues()(0);
-}
-double max_eig(const MatrixXd& m) {
-  return Eigen::SelfAdjointEigenSolver<MatrixXd>(0.5 * (m + m.transpose())).eigenvalues().maxCoeff();
-}
+using test::max_eig;
+using test::min_eig;
+using test::min_of;
+using test::print;
 
 // (4.46)-(4.47): A₁ straight path, A₂ at |κ₀| = κmax = 0.3, B = (0, 1) for both.
 std::vector<Vertex> example_433() {
@@ -39,18 +34,6 @@ MatrixXd k_lq() {
   MatrixXd K(1, 2);
   K << -std::sqrt(q), -std::sqrt(2.0 * std::sqrt(q) + q);
   return K;
-}
-
-void print(const char* what, const Design& d) {
-  std::cout << "[" << what << "] status " << sdp::to_string(d.status) << ", feasible " << d.feasible
-            << ", objective " << d.objective << ", eps " << d.decay_rate << ", iterations "
-            << d.info.iterations << ", seconds " << d.info.seconds << "\n  K = " << d.K
-            << "\n  P = " << d.P.row(0) << " / " << (d.P.rows() > 1 ? d.P.row(1) : d.P.row(0))
-            << "\n  vertex margins:";
-  for (std::size_t i = 0; i < std::min<std::size_t>(d.vertex_margins.size(), 4); ++i)
-    std::cout << " " << d.vertex_margins[i];
-  if (!d.vertex_margins.empty()) std::cout << " (min " << min_of(d.vertex_margins) << ")";
-  std::cout << "\n  message: " << d.message << "\n  solver: " << d.info.message << "\n";
 }
 
 TEST(Example433, NearestGainIsTheLqGain) {
@@ -201,51 +184,6 @@ TEST(Checks, BadVerticesThrow) {
   EXPECT_THROW(synthesize({{A, MatrixXd::Zero(3, 1)}}, 0.1), std::invalid_argument);
   EXPECT_THROW(synthesize({{A, B}}, std::nan("")), std::invalid_argument);
   EXPECT_THROW(max_decay_rate({{A, B}}, {}, 1.0, 0.5), std::invalid_argument);
-}
-
-// A 4-state, 1-input box LDI: 10 entries of (A, B) each at ± a small perturbation of a
-// stabilizable nominal system, all 2¹⁰ = 1,024 combinations.  (4.48) plus I ⪯ S ⪯ tI: 1,026
-// blocks, 15 scalars (10 of S, 4 of Y, t).
-TEST(Scale, BoxLdiWith1024Vertices) {
-  std::mt19937 rng(4242);
-  std::uniform_real_distribution<double> unif(-1.0, 1.0);
-  MatrixXd A0(4, 4), B0(4, 1);
-  A0 << 0, 1, 0, 0,   //
-      0, 0, 1, 0,     //
-      0, 0, 0, 1,     //
-      -0.1, 0.3, -0.2, 0.4;
-  B0 << 0, 0.1, 0, 1;
-  std::vector<std::pair<int, int>> where;  // 8 entries of A, 2 of B (column 4 of [A B])
-  while (where.size() < 8) {
-    const std::pair<int, int> rc{static_cast<int>(rng() % 4), static_cast<int>(rng() % 4)};
-    if (std::find(where.begin(), where.end(), rc) == where.end()) where.push_back(rc);
-  }
-  where.push_back({1, 4});
-  where.push_back({3, 4});
-  std::vector<double> delta;
-  for (std::size_t k = 0; k < where.size(); ++k) delta.push_back(0.05 * (1.0 + unif(rng)));
-  std::vector<Vertex> V;
-  for (int corner = 0; corner < 1024; ++corner) {
-    MatrixXd AB(4, 5);
-    AB << A0, B0;
-    for (std::size_t k = 0; k < where.size(); ++k)
-      AB(where[k].first, where[k].second) += ((corner >> k) & 1) ? delta[k] : -delta[k];
-    V.push_back({AB.leftCols(4), AB.rightCols(1)});
-  }
-  const Design d = min_condition_number(V, 0.05);
-  print("1024-vertex box", d);
-  ASSERT_TRUE(d.feasible) << d.message;
-  EXPECT_EQ(d.vertex_margins.size(), 1024u);
-  EXPECT_GT(min_of(d.vertex_margins), 0.0);
-  EXPECT_GE(d.objective, 1.0);
-  // The gain it found, analysed on its own: also feasible, with P ⪰ I this time.
-  const Design a = analyze(V, d.K, 0.05);
-  print("1024-vertex analyze", a);
-  ASSERT_TRUE(a.feasible) << a.message;
-  EXPECT_GT(min_of(a.vertex_margins), 0.0);
-  // κ(P) = κ(S): the best conditioning over all gains is attained by this gain, so the fixed-K
-  // problem finds the same optimum (up to the margins, stated in different scales).
-  EXPECT_NEAR(a.objective, d.objective, 1e-3 * d.objective);
 }
 
 }  // namespace
