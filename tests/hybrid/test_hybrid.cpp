@@ -1,6 +1,6 @@
-// The hybrid system: parameter extents of primitives, transition maps (finite differences of the
-// nonlinear model, the composition property), the succession graph and its rules, the cycle
-// lower bound, the Lyapunov LMIs, pruning on hand-built switched systems, the constraints file.
+// The hybrid system on hand-built switched systems: the succession graph and its rules, the cycle
+// lower bound, the Lyapunov LMIs, pruning, the hybrid certificate (tests/hybrid/test_hybrid_lattice.cpp
+// has the tests on the default lattice).
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -29,124 +29,7 @@ const VehicleGeometry& truck() {
   return v;
 }
 
-// The default lattice (1.2 s to build), once per process.
-const lat::Lattice& default_lattice() {
-  static const lat::Lattice l = [] {
-    const lat::LatticeSpec spec = lat::load_spec(kSource + "/lattices/specs/default.yaml");
-    return lat::build_lattice(truck(), spec, {});
-  }();
-  return l;
-}
-
-hy::ControllerCertificate backward() {
-  return hy::read_controller_certificate(kSource + "/certificates/examples/truck-dolly-trailer-backward.json");
-}
-hy::ControllerCertificate forward() {
-  return hy::read_controller_certificate(kSource + "/certificates/examples/truck-dolly-trailer-forward.json");
-}
-
 }  // namespace
-
-// The proved extent contains the samples and every point of a dense re-integration of the
-// nominal (RK4 from each sample with 32 steps per interval).
-TEST(Extent, ProvedEnclosureContainsSamplesAndDenseReintegration) {
-  const lat::Lattice& l = default_lattice();
-  const double limit = trailercert::equilibrium_curvature_limit(l.vehicle);
-  int representable = 0;
-  for (const lat::Primitive& p : l.primitives) {
-    const hy::PrimitiveExtent e = hy::primitive_extent(l.vehicle, p);
-    representable += e.representable ? 1 : 0;
-    for (std::size_t i = 0; i < e.proved_max.size(); ++i) EXPECT_GE(e.proved_max[i], e.sample_max[i]);
-    if (p.id % 16 != 5) continue;  // the dense check on a sixteenth of them
-    for (std::size_t k = 0; k + 1 < p.s.size(); ++k) {
-      Eigen::VectorXd z = p.z[k];
-      const double h = (p.s[k + 1] - p.s[k]) / 32;
-      for (int i = 0; i < 32; ++i) {
-        const Eigen::VectorXd k1 = lat::primitive_rates(l.vehicle, p.direction, z, p.u[k]);
-        const Eigen::VectorXd k2 = lat::primitive_rates(l.vehicle, p.direction, z + 0.5 * h * k1, p.u[k]);
-        const Eigen::VectorXd k3 = lat::primitive_rates(l.vehicle, p.direction, z + 0.5 * h * k2, p.u[k]);
-        const Eigen::VectorXd k4 = lat::primitive_rates(l.vehicle, p.direction, z + h * k3, p.u[k]);
-        z += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
-        const std::vector<double> q = hy::primitive_parameters(l.vehicle, p.direction, z, limit);
-        for (std::size_t j = 0; j < q.size(); ++j) {
-          if (std::isfinite(q[j])) {
-            EXPECT_LE(std::abs(q[j]), e.proved_max[j]) << p.id << " interval " << k;
-          }
-        }
-      }
-    }
-  }
-  // The default lattice turns more sharply than any circular equilibrium: only primitives whose
-  // curvature stays below the equilibrium limit (straight ones, lane changes) are representable.
-  EXPECT_GE(representable, 32);
-  EXPECT_LT(representable, static_cast<int>(l.primitives.size()));
-}
-
-// Liouville: det Phi = exp(integral of trace(A + B K)) along the nominal; and the map converges
-// under step refinement within its own error estimate.
-TEST(TransitionMap, LiouvilleAndConvergence) {
-  const lat::Lattice& l = default_lattice();
-  const hy::ControllerCertificate f = forward();
-  for (int id : {1, 5, 21, 140}) {
-    // The first eight sample intervals: over a whole turn det Phi is about e^-60, too small for
-    // its logarithm to be computed accurately from the entries.
-    lat::Primitive p = l.primitives[static_cast<std::size_t>(id)];
-    p.s.resize(9);
-    p.z.resize(9);
-    p.u.resize(9);
-    p.length = p.s.back();
-    double estimate = 0.0;
-    const Eigen::MatrixXd Phi = hy::transition_map(l.vehicle, p, f.K, {}, &estimate);
-    const Eigen::MatrixXd fine = hy::transition_map(l.vehicle, p, f.K, {64});
-    EXPECT_LT((Phi - fine).cwiseAbs().maxCoeff(), estimate + 1e-13) << id;
-    // trace(A + B K) on a fine grid of the nominal (RK4 from each sample), Simpson's rule.
-    double integral = 0.0;
-    for (std::size_t k = 0; k + 1 < p.s.size(); ++k) {
-      const int m = 16;
-      const double h = (p.s[k + 1] - p.s[k]) / m;
-      Eigen::VectorXd z = p.z[k];
-      std::vector<double> tr;
-      auto trace_at = [&](const Eigen::VectorXd& zz) {
-        const std::vector<double> e = trailercert::error_jacobian_entries<double>(l.vehicle, p.direction, hy::nominal_point(l.vehicle, p.direction, zz));
-        double t = 0.0;
-        for (int i = 0; i < 4; ++i) t += e[static_cast<std::size_t>(i * 5)] + e[static_cast<std::size_t>(16 + i)] * f.K(i);
-        return t;
-      };
-      for (int i = 0; i <= m; ++i) {
-        tr.push_back(trace_at(z));
-        if (i == m) break;
-        const Eigen::VectorXd k1 = lat::primitive_rates(l.vehicle, p.direction, z, p.u[k]);
-        const Eigen::VectorXd k2 = lat::primitive_rates(l.vehicle, p.direction, z + 0.5 * h * k1, p.u[k]);
-        const Eigen::VectorXd k3 = lat::primitive_rates(l.vehicle, p.direction, z + 0.5 * h * k2, p.u[k]);
-        const Eigen::VectorXd k4 = lat::primitive_rates(l.vehicle, p.direction, z + h * k3, p.u[k]);
-        z += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
-      }
-      for (int i = 0; i < m; i += 2) integral += h / 3.0 * (tr[i] + 4 * tr[i + 1] + tr[i + 2]);
-    }
-    EXPECT_NEAR(std::log(Phi.determinant()), integral, 1e-6) << id;
-  }
-}
-
-// Along a straight primitive the linearization is constant: Phi = exp((A0 + B0 K) S).
-TEST(TransitionMap, StraightPrimitiveIsTheMatrixExponential) {
-  const lat::Lattice& l = default_lattice();
-  const hy::ControllerCertificate b = backward();
-  const lat::Primitive& p = l.primitives[149];
-  ASSERT_EQ(p.direction, -1);
-  const std::vector<double> e = trailercert::error_jacobian_entries<double>(l.vehicle, -1, {0.0, {0.0, 0.0}, {0.0, 0.0}});
-  Eigen::MatrixXd Acl(4, 4);
-  for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) Acl(r, c) = e[static_cast<std::size_t>(r * 4 + c)] + e[static_cast<std::size_t>(16 + r)] * b.K(c);
-  }
-  // exp by scaling and squaring of a Taylor series
-  Eigen::MatrixXd M = Acl * (p.length / 1024.0), E = Eigen::MatrixXd::Identity(4, 4), term = E;
-  for (int k = 1; k < 20; ++k) {
-    term = term * M / k;
-    E += term;
-  }
-  for (int i = 0; i < 10; ++i) E = E * E;
-  EXPECT_LT((hy::transition_map(l.vehicle, p, b.K) - E).cwiseAbs().maxCoeff(), 1e-10);
-}
 
 namespace {
 
@@ -263,30 +146,3 @@ TEST(Prune, FindsTheMinimumDwellWhenTheDirectionsDiffer) {
   EXPECT_LT(worst_product_norm(sys, pr.constraints, 12), 1.0);
 }
 
-TEST(Prune, ConstraintsFileIsWhatThePlannerReads) {
-  const lat::Lattice& l = default_lattice();
-  hy::SwitchedSystem sys;
-  sys.states = 4;
-  for (const lat::Primitive& p : l.primitives) sys.modes.push_back({p.id, p.direction, 0, 0, 0, p.length, Eigen::MatrixXd::Identity(4, 4), 0.0});
-  hy::Constraints c;
-  c.allowed = std::vector<int>{0, 1, 2, 21, 149};
-  c.forbidden = {{21, 149}, {149, 21}};
-  c.min_dwell = 4;
-  const nlohmann::json j = hy::constraints_json(c, sys);
-  EXPECT_EQ(j.at("format"), "trailercert-constraints");
-  const lat::Constraints back = lat::parse_constraints(j.dump(), "test", l);
-  EXPECT_EQ(*back.allowed, *c.allowed);
-  EXPECT_EQ(back.forbidden, c.forbidden);
-  EXPECT_EQ(back.min_dwell, 4);
-}
-
-TEST(Controllers, RefusedWhenTheVehicleOrTheDirectionsDoNotMatch) {
-  const lat::Lattice& l = default_lattice();
-  hy::ControllerCertificate b = backward();
-  EXPECT_THROW(hy::lattice_switched_system(l, {b}), trailercert::InputError);  // forward primitives have no controller
-  hy::ControllerCertificate f = forward();
-  f.vehicle.truck.wheelbase += 0.1;
-  EXPECT_THROW(hy::lattice_switched_system(l, {b, f}), trailercert::InputError);
-  EXPECT_THROW(hy::lattice_switched_system(l, {b, b}), trailercert::InputError);
-  EXPECT_THROW(hy::read_controller_certificate(kSource + "/README.md"), trailercert::InputError);
-}

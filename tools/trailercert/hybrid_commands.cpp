@@ -2,6 +2,7 @@
 // the constraints that make it stable, the hybrid certificate (checked before it is written) and
 // an optional closed-loop simulation of a plan with and without the constraints.
 // Exit codes: 0 certified (with the constraints written), 1 not certified, 2 bad input.
+#include <chrono>
 #include <fstream>
 #include <iostream>
 #include <optional>
@@ -59,7 +60,12 @@ int run_prune(const PruneCommand& c) {
   std::optional<lat::Scenario> scenario;
   if (!c.scenario.empty()) scenario = lat::load_scenario(c.scenario);
   auto progress = [](const std::string& line) { std::cerr << "prune: " << line << '\n'; };
+  const auto t0 = std::chrono::steady_clock::now();
+  auto since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
   const hy::SwitchedSystem sys = hy::lattice_switched_system(lattice, controllers, {}, progress);
+  const double seconds_maps = since(t0);
   // Which primitives each controller certificate's parameter set covers (the continuous-time
   // proof along the primitive); the maps of the others rest on the numerical integration alone.
   nlohmann::json uncovered = nlohmann::json::object();
@@ -82,7 +88,9 @@ int run_prune(const PruneCommand& c) {
     }
     if (options.initial.allowed->empty()) throw NegativeAnswer("no primitive lies inside its certificate's parameter set");
   }
+  const auto t1 = std::chrono::steady_clock::now();
   const hy::Pruning pr = hy::prune(sys, options, progress);
+  const double seconds_pruning = since(t1);
 
   nlohmann::json summary{{"certified", pr.certified},
                          {"primitives", sys.modes.size()},
@@ -94,8 +102,16 @@ int run_prune(const PruneCommand& c) {
                          {"uncovered", uncovered},
                          {"log", pr.log}};
   if (pr.certified) {
-    summary["constrained"] = {{"lower_bound", pr.after.lower.rho}, {"graph_lyapunov_rho", pr.after.graph.rho},
-                              {"nodes", pr.after.graph.P.size()}, {"seconds", pr.after.graph.seconds}};
+    summary["constrained"] = {{"lower_bound", pr.after.lower.rho},
+                              {"graph_lyapunov_rho", pr.after.graph.rho},
+                              {"certificate_rho", pr.certificate.rho},
+                              {"nodes", pr.after.graph.P.size()},
+                              {"sdp_blocks", pr.certificate.blocks},
+                              {"sdp_variables", pr.certificate.variables},
+                              {"sparse_schur", pr.certificate.sparse_schur},
+                              {"bisection_solves", pr.after.graph.sdp_solves},
+                              {"bisection_seconds", pr.after.graph.seconds},
+                              {"certificate_solve_seconds", pr.certificate.seconds}};
   }
   // Every output is made and checked before any is written.
   std::string certificate_text;
@@ -141,6 +157,7 @@ int run_prune(const PruneCommand& c) {
     if (!certificate_text.empty()) lat::write_file_atomically(c.certificate, certificate_text);
   }
   if (!svg.empty()) lat::write_file_atomically(c.svg, svg);
+  summary["seconds"] = {{"transition_maps", seconds_maps}, {"pruning", seconds_pruning}, {"total", since(t0)}};
   if (c.json) {
     print_json(summary);
   } else {

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <set>
@@ -449,7 +450,27 @@ Pruning prune(const SwitchedSystem& input, const PruneOptions& options,
     // The certificate's rho sits halfway between the bisection's and the target, so that its
     // LMIs have slack for the maps' radii and the rounding of P to the recorded doubles.
     const double rho = pr.after.graph.rho + 0.5 * (target - pr.after.graph.rho);
-    pr.certificate = graph_lyapunov(sys, succession_graph(sys, c), options.analysis, rho);
+    const Graph g = succession_graph(sys, c);
+    AnalysisOptions strict = options.analysis;
+    // The edge LMIs must also absorb what the maps' radii can change (edge_perturbation): the
+    // margin is raised until the solution clears it, at most a few times.
+    for (int attempt = 0; attempt < 4; ++attempt) {
+      pr.certificate = graph_lyapunov(sys, g, strict, rho);
+      if (!pr.certificate.feasible) break;
+      double needed = 0.0, slack = std::numeric_limits<double>::infinity();
+      for (const Graph::Edge& e : g.edges) {
+        const Mode& m = sys.modes[static_cast<std::size_t>(e.mode)];
+        const Eigen::MatrixXd& Pb = pr.certificate.P[static_cast<std::size_t>(e.to)];
+        const Eigen::MatrixXd M = rho * rho * pr.certificate.P[static_cast<std::size_t>(e.from)] - m.Phi.transpose() * Pb * m.Phi;
+        const double delta = edge_perturbation(Pb, m.Phi, m.radius);
+        needed = std::max(needed, delta);
+        slack = std::min(slack, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (M + M.transpose())).eigenvalues()(0) - delta);
+      }
+      if (slack > 0.0) break;
+      strict.margin = std::max(2.0 * strict.margin, 4.0 * needed);
+      say("the maps' radii need an edge margin of " + std::to_string(needed) + ": solving again with " + std::to_string(strict.margin));
+      pr.certificate.feasible = false;
+    }
     pr.certified = pr.certificate.feasible;
     if (!pr.certified) pr.reason = "the graph LMI is infeasible at the certificate's rho " + std::to_string(rho);
   }

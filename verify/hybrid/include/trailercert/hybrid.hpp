@@ -236,6 +236,10 @@ struct Pruning {
 Pruning prune(const SwitchedSystem& sys, const PruneOptions& options = {},
               const std::function<void(const std::string&)>& progress = {});
 
+// What entrywise errors of at most `radius` in Phi can change Phi' P_to Phi, in the 2-norm:
+// sum|P_to| n r (2 sum|Phi| + n r) (docs/certificate-format.md, hybrid "edge-lmi").
+double edge_perturbation(const Eigen::MatrixXd& P_to, const Eigen::MatrixXd& Phi, double radius);
+
 // The primitive constraints file (format "trailercert-constraints", version 1) that
 // lattice::load_constraints reads.
 nlohmann::json constraints_json(const Constraints& constraints, const SwitchedSystem& sys);
