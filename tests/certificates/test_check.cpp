@@ -69,7 +69,7 @@ TEST(Check, EveryShippedCertificatePasses) {
     if (entry.path().extension() != ".json") continue;
     const Result r = check_certificate_file(entry.path());
     EXPECT_EQ(r.verdict, Verdict::valid) << r.Summary();
-    EXPECT_GT(r.boxes, 0U);
+    EXPECT_GT(r.direction == "hybrid" ? r.edges : r.boxes, 0U);  // the hybrid example has edges, not boxes
     ++count;
   }
   EXPECT_GE(count, 4);

@@ -3,6 +3,7 @@
 // an optional closed-loop simulation of a plan with and without the constraints.
 // Exit codes: 0 certified (with the constraints written), 1 not certified, 2 bad input.
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <optional>
@@ -116,7 +117,7 @@ int run_prune(const PruneCommand& c) {
   // Every output is made and checked before any is written.
   std::string certificate_text;
   if (pr.certified && !c.certificate.empty()) {
-    certificate_text = hy::hybrid_certificate_json(pr, lattice.vehicle, controllers, c.lattice, hy::fingerprint(lattice_text),
+    certificate_text = hy::hybrid_certificate_json(pr, lattice.vehicle, controllers, std::filesystem::path(c.lattice).filename().string(), hy::fingerprint(lattice_text),
                                                    TRAILERCERT_VERSION).dump(1) + "\n";
     const check::Result verdict = check::check_certificate(certificate_text, c.certificate);
     summary["check"] = check::to_json({verdict});
