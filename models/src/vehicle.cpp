@@ -239,4 +239,16 @@ VehicleGeometry load_vehicle(const std::filesystem::path& file, std::vector<std:
   return parse_vehicle(text.str(), file.string(), warnings);
 }
 
+bool same_kinematics(const VehicleGeometry& a, const VehicleGeometry& b) {
+  if (a.truck.wheelbase != b.truck.wheelbase || a.truck.hitch_offset != b.truck.hitch_offset ||
+      a.num_trailers() != b.num_trailers()) {
+    return false;
+  }
+  for (std::size_t i = 0; i < a.num_trailers(); ++i) {
+    if (a.trailers[i].length != b.trailers[i].length) return false;
+    if (i + 1 < a.num_trailers() && a.trailers[i].hitch_offset != b.trailers[i].hitch_offset) return false;
+  }
+  return true;
+}
+
 }  // namespace trailercert

@@ -4,7 +4,6 @@
 // at a time is rejected with the claim it breaks, or is malformed with the JSON path.
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <functional>
 #include <iostream>
@@ -501,7 +500,7 @@ TEST(CheckHybrid, ReportsAndDispatch) {
 // The size of the default lattice's certificate and more: 256 modes of 4 x 4 on 16 vertices,
 // classes (direction, end vertex), min_dwell 10 (320 nodes).  Valid by norms: |Phi|_2 <= |Phi|_F
 // <= 0.8, P = I + E with sum|E| <= 0.05, rho = 0.95.
-TEST(CheckHybrid, LatticeSizedCertificateIsQuick) {
+TEST(CheckHybrid, LatticeSizedCertificate) {
   std::mt19937_64 random(7);
   std::uniform_real_distribution<double> entry(-0.2, 0.2), small(-0.003, 0.003);
   std::uniform_int_distribution<int> vertex(0, 15);
@@ -531,15 +530,31 @@ TEST(CheckHybrid, LatticeSizedCertificateIsQuick) {
                     {"constraints", {{"allowed_primitives", allowed}, {"forbidden_successions", {{0, 1}, {2, 3}}}, {"min_dwell", dwell}}},
                     {"lyapunov", {{"rho", "0x1.e666666666666p-1"}, {"margin_P", "1/2"}, {"margin_edges", "1/100"}, {"nodes", nodes}}}};
   const std::string text = doc.dump();
-  const auto t0 = std::chrono::steady_clock::now();
   const Result r = check_certificate(text, "<synthetic>");
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(r.verdict, Verdict::valid) << r.Summary();
   EXPECT_EQ(r.modes, 256U);
   EXPECT_EQ(r.nodes, 320U);
-  EXPECT_GT(r.edges, 2000U);
-  std::cout << "[ timing   ] " << r.edges << " edge LMIs, " << text.size() << " bytes: " << seconds << " s\n";
-  EXPECT_LT(seconds, 30.0);  // well under 2 s in a Release build; loose for sanitizer builds
+  EXPECT_GT(r.edges, 2000U);  // its speed is measured in docs/benchmarks/hybrid.md, not here
+}
+
+// A small file whose rules admit too many successions (every mode on one vertex, each in its own
+// class, a large min_dwell) is malformed, decided before any edge is made.
+TEST(CheckHybrid, TooManySuccessionsIsMalformed) {
+  constexpr std::size_t n = 2;
+  json modes = json::array(), classes = json::array(), allowed = json::array();
+  for (int id = 0; id < 200; ++id) {
+    classes.push_back("c" + std::to_string(id));
+    modes.push_back({{"id", id}, {"direction", id % 2 ? "forward" : "backward"}, {"start_vertex", 0}, {"end_vertex", 0},
+                     {"class", id}, {"length", "1"}, {"Phi", hex_matrix(identity(n), n)}, {"radius", "0"}});
+    allowed.push_back(id);
+  }
+  const json doc = {{"format", "trailercert-hybrid-certificate"}, {"format_version", 1}, {"vehicle", {{"name", "synthetic"}}},
+                    {"states", n}, {"modes", modes}, {"classes", classes},
+                    {"constraints", {{"allowed_primitives", allowed}, {"forbidden_successions", json::array()}, {"min_dwell", 1000}}},
+                    {"lyapunov", {{"rho", "1/2"}, {"margin_P", "1/2"}, {"margin_edges", "1/100"}, {"nodes", json::array()}}}};
+  const Result r = check_certificate(doc.dump(), "too-many-edges");
+  EXPECT_EQ(r.verdict, Verdict::malformed) << r.Summary();
+  EXPECT_EQ(r.where, "constraints") << r.Summary();
 }
 
 }  // namespace

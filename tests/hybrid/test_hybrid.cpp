@@ -142,7 +142,7 @@ TEST(Prune, FindsTheMinimumDwellWhenTheDirectionsDiffer) {
   // The dwell found is needed: one less is not certified (and not stable for 2 -> 1 alternation).
   hy::Constraints fewer = pr.constraints;
   fewer.min_dwell -= 1;
-  EXPECT_FALSE(hy::graph_lyapunov(sys, hy::succession_graph(sys, fewer), {}, 0.999).feasible);
+  EXPECT_FALSE(hy::graph_lyapunov(pr.system, hy::succession_graph(pr.system, fewer), {}, 0.999).feasible);
   EXPECT_LT(worst_product_norm(sys, pr.constraints, 12), 1.0);
 }
 

@@ -43,11 +43,14 @@ const std::string& lattice_file() {
 TEST(HybridCli, PruneWritesCheckedConstraintsAndCertificate) {
   const std::string out = (scratch() / "constraints.json").string(), cert = (scratch() / "hybrid.json").string();
   const CliRun r = run("prune " + lattice_file() + " " + kCerts + " --out " + out + " --certificate " + cert + " --json");
-  ASSERT_TRUE(r.code == 0 || r.code == 1) << r.err;
+  // The tiny lattice has forward and backward straights on every heading: like the default one it
+  // needs a minimum dwell, and pruning finds it.
+  ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
-  EXPECT_EQ(j.at("certified").get<bool>(), r.code == 0);
+  EXPECT_TRUE(j.at("certified").get<bool>());
+  EXPECT_GE(j.at("constraints").at("min_dwell").get<int>(), 2);
   EXPECT_TRUE(j.contains("uncovered"));
-  if (r.code == 0) {
+  {
     const nlohmann::json c = nlohmann::json::parse(slurp(out));
     EXPECT_EQ(c.at("format"), "trailercert-constraints");
     EXPECT_EQ(j.at("check").at("valid"), true);
@@ -55,10 +58,14 @@ TEST(HybridCli, PruneWritesCheckedConstraintsAndCertificate) {
     EXPECT_EQ(trailercert::test::run_program(TRAILERCERT_CHECK, cert).code, 0);
     const CliRun plan = run("lattice plan " + lattice_file() + " " + write("s.json", R"({"start": {"x": 0, "y": 0, "theta": 0},
         "goal": {"x": 4, "y": 0, "theta": 0}})") + " --constraints " + out + " --out " + (scratch() / "plan.json").string());
-    EXPECT_TRUE(plan.code == 0 || plan.code == 1) << plan.err;
-  } else {
-    EXPECT_FALSE(fs::exists(out));
+    EXPECT_EQ(plan.code, 0) << plan.err;
   }
+  // A run that does not certify (a target no rule reaches) removes what an earlier run wrote.
+  const CliRun fail = run("prune " + lattice_file() + " " + kCerts + " --out " + out + " --certificate " + cert +
+                          " --target-rho 0.5 --max-min-dwell 2 --cycle-length 1");
+  EXPECT_EQ(fail.code, 1) << fail.err;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(cert));
 }
 
 TEST(HybridCli, BadInputExitsTwo) {
@@ -93,7 +100,12 @@ TEST(HybridCli, BadInputExitsTwo) {
   r = run("lattice plan " + lattice_file() + " " + scenario + " --constraints " + write("bad3.json", R"({"version": 2})") + " --out " +
           (scratch() / "p.json").string());
   EXPECT_EQ(r.code, 2) << r.err;
-  // certify --lattice with a lattice of another vehicle.
+  // certify --lattice with a lattice of another vehicle, or of the same truck with a longer dolly.
+  nlohmann::json other = nlohmann::json::parse(slurp(lattice_file()));
+  other["vehicle"]["trailers"][0]["length"] = other["vehicle"]["trailers"][0]["length"].get<double>() + 0.5;
+  r = run("certify " + kTruck + " --lattice " + write("longer-dolly.json", other.dump()) + " --out " + (scratch() / "cert").string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("vehicle"), std::string::npos) << r.err;
   r = run("certify " + kRoot + "/models/vehicles/car-offaxle-trailer.yaml --lattice " + lattice_file() + " --out " +
           (scratch() / "cert").string());
   EXPECT_EQ(r.code, 2) << r.err;

@@ -85,6 +85,55 @@ TEST(Extent, ProvedEnclosureContainsSamplesAndDenseReintegration) {
   EXPECT_LT(representable, static_cast<int>(l.primitives.size()));
 }
 
+// A turn sampled 3, 6 and 30 times more coarsely (every k-th sample and its control): either the
+// Picard test proves an enclosure, which must then contain a dense re-integration from the
+// coarse samples, or the primitive is refused as bad input — never an unchecked bound.
+TEST(Extent, CoarseSamplesAreEnclosedOrRefused) {
+  const lat::Lattice& l = default_lattice();
+  int proved = 0, refused = 0;
+  for (int id : {5, 6, 133}) {
+    const lat::Primitive& fine = l.primitives[static_cast<std::size_t>(id)];
+    for (int stride : {3, 6, 30}) {
+      lat::Primitive p = fine;
+      p.s.clear();
+      p.z.clear();
+      p.u.clear();
+      for (std::size_t k = 0; k < fine.s.size(); k += static_cast<std::size_t>(stride)) {
+        p.s.push_back(fine.s[k]);
+        p.z.push_back(fine.z[k]);
+        p.u.push_back(fine.u[k]);
+      }
+      hy::PrimitiveExtent e;
+      try {
+        e = hy::primitive_extent(l.vehicle, p);
+      } catch (const trailercert::InputError&) {
+        ++refused;  // the interval is too long for the enclosure
+        continue;
+      }
+      ++proved;
+      for (std::size_t k = 0; k + 1 < p.s.size(); ++k) {
+        Eigen::VectorXd z = p.z[k];
+        const double h = (p.s[k + 1] - p.s[k]) / 64;
+        for (int i = 0; i < 64; ++i) {
+          const Eigen::VectorXd k1 = lat::primitive_rates(l.vehicle, p.direction, z, p.u[k]);
+          const Eigen::VectorXd k2 = lat::primitive_rates(l.vehicle, p.direction, z + 0.5 * h * k1, p.u[k]);
+          const Eigen::VectorXd k3 = lat::primitive_rates(l.vehicle, p.direction, z + 0.5 * h * k2, p.u[k]);
+          const Eigen::VectorXd k4 = lat::primitive_rates(l.vehicle, p.direction, z + h * k3, p.u[k]);
+          z += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+          const std::vector<double> q = hy::primitive_parameters(l.vehicle, p.direction, z);
+          for (std::size_t j = 0; j < q.size(); ++j) {
+            if (std::isfinite(q[j])) {
+              EXPECT_LE(std::abs(q[j]), e.proved_max[j]) << id << " stride " << stride << " interval " << k;
+            }
+          }
+        }
+      }
+    }
+  }
+  std::cout << "coarse primitives: " << proved << " enclosed, " << refused << " refused\n";
+  EXPECT_GT(proved, 0);
+}
+
 // Liouville: det Phi = exp(integral of trace(A + B K)) along the nominal; and the map converges
 // under step refinement within its own error estimate.
 TEST(TransitionMap, LiouvilleAndConvergence) {
@@ -199,7 +248,8 @@ TEST(DefaultLattice, PruningCertifiesWithAMinimumDwell) {
   EXPECT_EQ(ok.verdict, trailercert::check::Verdict::valid) << ok.Summary();
   doc["constraints"]["min_dwell"] = pr.constraints.min_dwell - 1;
   const auto bad = trailercert::check::check_certificate(doc.dump(), "default, less dwell");
-  EXPECT_NE(bad.verdict, trailercert::check::Verdict::valid);
+  EXPECT_EQ(bad.verdict, trailercert::check::Verdict::invalid);
+  EXPECT_EQ(bad.claim, "edge-lmi") << bad.Summary();
 }
 
 // A plan that needs the constraints.  Forward and backward along one straight (primitives 21 and

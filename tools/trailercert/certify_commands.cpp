@@ -1,6 +1,7 @@
 // `trailercert certify VEHICLE.yaml`: prove the LDI, synthesize K and P, simulate, write
 // DIR/certificate.json (only after the independent checker accepted it) and DIR/report.html.
 // Exit 0 certified, 1 not certified (no certificate is written), 2 bad input.
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 
@@ -39,13 +40,24 @@ int run_certify(CertifyCommand& c) {
     // "Certify against a lattice"), unless the user fixed the set: then the primitives it does
     // not cover are listed (and `prune` disallows them).
     const lattice::Lattice lat = lattice::load_lattice(c.lattice);
-    if (lat.vehicle.truck.wheelbase != vehicle.truck.wheelbase || lat.vehicle.truck.hitch_offset != vehicle.truck.hitch_offset ||
-        lat.vehicle.num_trailers() != vehicle.num_trailers()) {
+    if (!same_kinematics(lat.vehicle, vehicle)) {
       throw InputError(c.lattice, "vehicle", lat.vehicle.name, "must be the certified vehicle (" + vehicle.name + ")");
     }
     std::vector<hybrid::PrimitiveExtent> extents;
     const ParameterSet covering = hybrid::lattice_parameter_set(lat, c.options.direction, c.lattice_margin, &extents);
-    if (!c.explicit_set) c.options.set = covering;
+    const auto representable = std::count_if(extents.begin(), extents.end(), [](const auto& e) { return e.representable; });
+    if (!c.explicit_set) {
+      if (representable == 0) {
+        throw NegativeAnswer("not certified: no " + c.direction + " primitive of " + c.lattice +
+                             " stays below the equilibrium curvature limit, so no parameter set of this kind contains one");
+      }
+      try {
+        validate_parameter_set(vehicle, covering, c.lattice);
+      } catch (const InputError& e) {
+        throw NegativeAnswer(std::string("not certified: the lattice's primitives span no valid parameter set: ") + e.what());
+      }
+      c.options.set = covering;
+    }
     const ParameterSet used = c.options.parameter_set(vehicle);
     outside = hybrid::primitives_outside(lat, used);
     nlohmann::json out = nlohmann::json::array();

@@ -46,6 +46,13 @@ std::string read_text(const std::string& path) {
   return os.str();
 }
 
+void remove_stale(const std::vector<std::string>& paths) {
+  for (const std::string& p : paths) {
+    std::error_code ignored;
+    if (!p.empty()) std::filesystem::remove(p, ignored);
+  }
+}
+
 int run_prune(const PruneCommand& c) {
   const lat::Lattice lattice = lat::load_lattice(c.lattice);
   const std::string lattice_text = read_text(c.lattice);
@@ -114,14 +121,27 @@ int run_prune(const PruneCommand& c) {
                               {"bisection_seconds", pr.after.graph.seconds},
                               {"certificate_solve_seconds", pr.certificate.seconds}};
   }
-  // Every output is made and checked before any is written.
+  // Every output is made and checked before any is written.  The hybrid certificate is made and
+  // checked even when it is not asked for: "certified" means the checker accepted it.
   std::string certificate_text;
-  if (pr.certified && !c.certificate.empty()) {
-    certificate_text = hy::hybrid_certificate_json(pr, lattice.vehicle, controllers, std::filesystem::path(c.lattice).filename().string(), hy::fingerprint(lattice_text),
-                                                   TRAILERCERT_VERSION).dump(1) + "\n";
-    const check::Result verdict = check::check_certificate(certificate_text, c.certificate);
+  if (pr.certified) {
+    try {
+      certificate_text = hy::hybrid_certificate_json(pr, lattice.vehicle, controllers, std::filesystem::path(c.lattice).filename().string(),
+                                                     hy::fingerprint(lattice_text), TRAILERCERT_VERSION).dump(1) + "\n";
+    } catch (const std::runtime_error& e) {  // no positive margin in double: not certified
+      summary["certified"] = false;
+      if (c.json) print_json(summary);
+      remove_stale({c.out, c.certificate});
+      throw NegativeAnswer(std::string("not certified: ") + e.what());
+    }
+    const check::Result verdict = check::check_certificate(certificate_text, c.certificate.empty() ? "(hybrid certificate)" : c.certificate);
     summary["check"] = check::to_json({verdict});
-    if (verdict.verdict != check::Verdict::valid) throw NegativeAnswer("the checker rejects the hybrid certificate: " + verdict.Summary());
+    if (verdict.verdict != check::Verdict::valid) {
+      summary["certified"] = false;
+      if (c.json) print_json(summary);
+      remove_stale({c.out, c.certificate});
+      throw NegativeAnswer("the checker rejects the hybrid certificate: " + verdict.Summary());
+    }
   }
   std::string svg;
   if (scenario) {
@@ -154,8 +174,11 @@ int run_prune(const PruneCommand& c) {
     if (!c.svg.empty() && !runs.empty()) svg = hy::plan_simulation_svg(runs);
   }
   if (pr.certified) {
+    // The certificate first: constraints never exist without the proof that was asked for.
+    if (!c.certificate.empty()) lat::write_file_atomically(c.certificate, certificate_text);
     lat::write_file_atomically(c.out, hy::constraints_json(pr.constraints, pr.system).dump(1) + "\n");
-    if (!certificate_text.empty()) lat::write_file_atomically(c.certificate, certificate_text);
+  } else {
+    remove_stale({c.out, c.certificate});  // no constraints from an earlier run survive exit 1
   }
   if (!svg.empty()) lat::write_file_atomically(c.svg, svg);
   summary["seconds"] = {{"transition_maps", seconds_maps}, {"pruning", seconds_pruning}, {"total", since(t0)}};

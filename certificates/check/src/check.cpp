@@ -576,7 +576,7 @@ Result check_certificate(std::string_view text, const std::string& source) {
   std::optional<ClaimFailure> failure;
   try {
     if (hybrid) {
-      failure = check_hybrid(*hybrid, r);
+      failure = check_hybrid(*hybrid, r);  // FormatError when the rules admit too many edges
     } else {
       r.vehicle = c.vehicle.name;
       r.direction = c.set.direction > 0 ? "forward" : "backward";
@@ -592,6 +592,8 @@ Result check_certificate(std::string_view text, const std::string& source) {
       if (!failure) failure = check_coverage(c);
       if (!failure) failure = check_enclosure(c, span);
     }
+  } catch (const FormatError& e) {
+    return malformed(e.field(), e.what());
   } catch (const std::exception& e) {  // out of memory: no verdict on the claims
     return malformed("<document>", std::string("cannot be checked: ") + e.what());
   }

@@ -22,6 +22,7 @@ using nlohmann::json;
 
 constexpr long long kMaxStates = 12, kMaxDwell = 1000;
 constexpr std::size_t kMaxModes = 100000, kMaxNodes = 100000;
+constexpr std::size_t kMaxEdges = 10'000'000;  // candidate successions (docs/certificate-format.md §11)
 
 // An exact square matrix (row-major), its entries' least common denominator d, the integers
 // d * entries, and the sum of the entries' absolute values.
@@ -224,6 +225,17 @@ std::vector<Edge> admitted_edges(const Hybrid& h) {
     into[{m.end, m.cls, m.direction}].push_back(i);
     from[m.start].push_back(i);
   }
+  // The work is bounded before any edge is made: a small file (many modes on one vertex, a large
+  // min_dwell) could otherwise ask for billions of edges.
+  std::size_t count = 0;
+  for (const auto& [key, group] : into) {
+    const auto out = from.find(std::get<0>(key));
+    if (out != from.end()) count += out->second.size() * static_cast<std::size_t>(cap);
+    if (count > kMaxEdges) {
+      throw FormatError("constraints", "the rules admit more than " + std::to_string(kMaxEdges) +
+                                           " successions (classes x modes x run counters); the limit keeps checking bounded");
+    }
+  }
   std::vector<Edge> edges;
   for (const auto& [key, group] : into) {
     const auto& [vertex, cls, direction] = key;
@@ -362,7 +374,7 @@ std::optional<ClaimFailure> check_hybrid(const Hybrid& h, Result& r) {
   r.states = h.n;
   r.modes = h.modes.size();
   r.nodes = h.nodes.size();
-  const std::vector<Edge> edges = admitted_edges(h);
+  const std::vector<Edge> edges = admitted_edges(h);  // FormatError above kMaxEdges
   r.edges = edges.size();
   if (auto failure = check_rho(h)) return failure;
   if (auto failure = check_nodes(h)) return failure;

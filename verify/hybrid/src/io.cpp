@@ -88,19 +88,6 @@ json vehicle_json(const VehicleGeometry& v) {
           {"trailers", trailers}};
 }
 
-bool same_geometry(const VehicleGeometry& a, const VehicleGeometry& b) {
-  if (a.truck.wheelbase != b.truck.wheelbase || a.truck.hitch_offset != b.truck.hitch_offset ||
-      a.num_trailers() != b.num_trailers()) {
-    return false;
-  }
-  for (std::size_t i = 0; i < a.num_trailers(); ++i) {
-    if (a.trailers[i].length != b.trailers[i].length) return false;
-    // The last trailer's hitch offset has no effect on the kinematics (vehicle.hpp).
-    if (i + 1 < a.num_trailers() && a.trailers[i].hitch_offset != b.trailers[i].hitch_offset) return false;
-  }
-  return true;
-}
-
 }  // namespace
 
 ControllerCertificate read_controller_certificate(const std::string& path) {
@@ -147,7 +134,7 @@ SwitchedSystem lattice_switched_system(const lattice::Lattice& lattice,
   const int states = static_cast<int>(lattice.spec.vertex_curvatures.size());
   std::map<int, const ControllerCertificate*> by_direction;
   for (const ControllerCertificate& c : controllers) {
-    if (!same_geometry(c.vehicle, lattice.vehicle)) {
+    if (!same_kinematics(c.vehicle, lattice.vehicle)) {
       throw InputError(c.source, "vehicle", c.vehicle.name,
                        "must be the lattice's vehicle (\"" + lattice.vehicle.name + "\"): the geometries differ");
     }

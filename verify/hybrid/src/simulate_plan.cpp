@@ -89,6 +89,7 @@ PlanSimulation simulate_plan(const lattice::Lattice& lattice, const std::vector<
     Eigen::VectorXd x(nx);
     for (Eigen::Index i = 0; i < nx; ++i) x(i) = options.initial_error * normal(rng);
     std::vector<double> norms{x.norm()};
+    std::vector<std::array<double, 2>> trace{{0.0, x.norm()}};
     bool diverged = false;
     for (std::size_t k = 0; k < refs.size() && !diverged; ++k) {
       sim::ClosedLoopOptions o;
@@ -99,8 +100,12 @@ PlanSimulation simulate_plan(const lattice::Lattice& lattice, const std::vector<
         diverged = true;
         break;
       }
+      for (std::size_t q = 1; q < run.error.size(); ++q) {
+        trace.push_back({out.distance[k] + run.distance[q], run.error[q].norm()});
+      }
       x = run.error.back();
       for (Eigen::Index i = 0; i < nx; ++i) x(i) += options.disturbance * normal(rng);
+      trace.push_back({out.distance[k + 1], x.norm()});  // the kick at the vertex
       norms.push_back(x.norm());
       diverged = !(x.norm() < options.divergence);
     }
@@ -108,6 +113,7 @@ PlanSimulation simulate_plan(const lattice::Lattice& lattice, const std::vector<
     for (double v : norms) out.max_error = std::max(out.max_error, v);
     if (!diverged) finals.push_back(norms.back());
     out.error_norm.push_back(std::move(norms));
+    out.trace.push_back(std::move(trace));
   }
   out.final_error_median = median(finals);
   return out;
@@ -116,19 +122,22 @@ PlanSimulation simulate_plan(const lattice::Lattice& lattice, const std::vector<
 std::string plan_simulation_svg(const std::vector<std::pair<std::string, PlanSimulation>>& runs) {
   static const char* colors[] = {"#d62728", "#1f77b4", "#2ca02c", "#9467bd"};
   report::LinePlot plot;
-  plot.title = "Closed-loop tracking error at the vertices of the plan";
+  plot.title = "Closed-loop tracking error along the plan (disturbance kicks at the vertices)";
   plot.x_label = "distance driven [m]";
-  plot.y_label = "|x~| at the vertex";
+  plot.y_label = "|x~|";
   plot.log_y = true;
   for (std::size_t g = 0; g < runs.size(); ++g) {
     const PlanSimulation& s = runs[g].second;
-    for (std::size_t r = 0; r < s.error_norm.size(); ++r) {
+    // At most eight runs per plan are drawn (the legend counts all): the file stays small.
+    for (std::size_t r = 0; r < std::min<std::size_t>(s.trace.size(), 8); ++r) {
       report::Series series;
-      series.label = r == 0 ? runs[g].first + " (" + std::to_string(s.error_norm.size()) + " runs, " +
+      series.label = r == 0 ? runs[g].first + " (" + std::to_string(s.trace.size()) + " runs, " +
                                   std::to_string(s.diverged) + " diverged)"
                             : "";
-      series.x.assign(s.distance.begin(), s.distance.begin() + static_cast<std::ptrdiff_t>(std::min(s.distance.size(), s.error_norm[r].size())));
-      series.y = s.error_norm[r];
+      for (const auto& point : s.trace[r]) {
+        series.x.push_back(point[0]);
+        series.y.push_back(point[1]);
+      }
       series.color = colors[g % 4];
       series.dashed = g % 2 == 0;
       plot.series.push_back(std::move(series));

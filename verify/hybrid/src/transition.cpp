@@ -96,8 +96,11 @@ PrimitiveExtent primitive_extent(const VehicleGeometry& vehicle, const lattice::
   }
   const Eigen::Index off = 3;
   for (std::size_t k = 0; k + 1 < primitive.s.size(); ++k) {
-    const double h = primitive.s[k + 1] - primitive.s[k];
-    if (!(h >= 0.0)) throw std::invalid_argument("primitive " + std::to_string(primitive.id) + ": samples must be ordered");
+    // The interval's length rounded up (s_{k+1} - s_k is not exact for arbitrary doubles).
+    const double h = (Interval(primitive.s[k + 1]) - Interval(primitive.s[k])).hi();
+    if (!(h >= 0.0)) {
+      throw InputError("(lattice)", "primitives[id " + std::to_string(primitive.id) + "].samples", std::to_string(k), "s must increase");
+    }
     // The steering states are polynomials in s (u is constant on the interval): exact
     // enclosures omega_k + u [0, h] and alpha_k + omega_k [0, h] + u [0, h^2] / 2.
     const Eigen::VectorXd& zk = primitive.z[k];
@@ -118,7 +121,8 @@ PrimitiveExtent primitive_extent(const VehicleGeometry& vehicle, const lattice::
     box[n] = alpha;
     box[n + 1] = omega;
     IVec proved;
-    for (int iter = 0; iter < 40 && proved.empty(); ++iter) {
+    constexpr int kPicardIterations = 40;
+    for (int iter = 0; iter < kPicardIterations && proved.empty(); ++iter) {
       const IVec f = reduced_rates(vehicle, primitive.direction, box, u);
       IVec next = box;
       bool ok = true;
@@ -131,13 +135,17 @@ PrimitiveExtent primitive_extent(const VehicleGeometry& vehicle, const lattice::
           const double w = 0.1 * (joined.hi() - joined.lo()) + 1e-9;
           box[i] = Interval(joined.lo() - w, joined.hi() + w);
         }
-        if (!(box[i].hi() - box[i].lo() < 1.0)) break;  // diverging: no enclosure this way
+        if (!(box[i].hi() - box[i].lo() < 1.0)) {  // diverging: no enclosure this way
+          ok = false;
+          iter = kPicardIterations;
+          break;
+        }
       }
       if (ok) proved = next;
     }
     if (proved.empty()) {
-      throw std::runtime_error("primitive " + std::to_string(primitive.id) + ": no a priori enclosure on sample interval " +
-                               std::to_string(k) + " (the interval is too long for the Picard test)");
+      throw InputError("(lattice)", "primitives[id " + std::to_string(primitive.id) + "].samples", std::to_string(k),
+                       "sample interval too long for the a-priori (Picard) enclosure of the joints; sample the primitive more densely");
     }
     const IVec p = parameters_on(vehicle, primitive.direction, proved, limit);
     for (std::size_t i = 0; i < dim; ++i) e.proved_max[i] = std::max(e.proved_max[i], magnitude(p[i]));
@@ -165,7 +173,9 @@ ParameterSet lattice_parameter_set(const lattice::Lattice& lattice, int directio
   }
   ParameterSet set{direction, 0.0, std::vector<double>(n), std::vector<double>(n)};
   auto widen = [&](double v) { return v * (1.0 + relative_margin) + 1e-9; };
-  set.max_curvature = widen(hi[0]);
+  // Representable primitives stay strictly below the equilibrium limit; the widening must not
+  // push the set past it (validate_parameter_set requires max_curvature < the limit).
+  set.max_curvature = std::min(widen(hi[0]), std::nextafter(equilibrium_curvature_limit(lattice.vehicle), 0.0));
   for (std::size_t k = 0; k < n; ++k) {
     set.joint_band[k] = widen(hi[1 + k]);
     set.slope_bound[k] = widen(hi[1 + n + k]);

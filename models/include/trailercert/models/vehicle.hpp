@@ -58,4 +58,8 @@ VehicleGeometry parse_vehicle(const std::string& yaml_text, const std::string& s
 // The semantic rules alone (used by parse_vehicle; also for geometries built in code).
 void validate_vehicle(const VehicleGeometry& vehicle, const std::string& source);
 
+// The same kinematics: every length and hitch offset equal (the last trailer's hitch offset,
+// which moves nothing, excepted); names and steering limits are not compared.
+bool same_kinematics(const VehicleGeometry& a, const VehicleGeometry& b);
+
 }  // namespace trailercert

@@ -268,6 +268,8 @@ struct PlanSimulationOptions {
 struct PlanSimulation {
   std::vector<double> distance;               // driven, at each vertex
   std::vector<std::vector<double>> error_norm;  // per run, |x~| at each vertex
+  // per run, |x~| along the path: (distance driven, |x~|) every 0.5 m and at the vertices
+  std::vector<std::vector<std::array<double, 2>>> trace;
   double max_error = 0.0, final_error_median = 0.0;
   int diverged = 0;                            // runs that left the domain or grew past divergence
 };
@@ -275,7 +277,8 @@ struct PlanSimulation {
 // carried across vertices) along a plan (ordered primitive ids) with the certified gains; seeded.
 PlanSimulation simulate_plan(const lattice::Lattice& lattice, const std::vector<ControllerCertificate>& controllers,
                              const std::vector<int>& primitive_ids, const PlanSimulationOptions& options = {});
-// The error norms of two simulations (e.g. without and with constraints) as an SVG plot.
+// The error norms along two simulations (e.g. without and with constraints) as an SVG plot
+// (the first eight runs of each).
 std::string plan_simulation_svg(const std::vector<std::pair<std::string, PlanSimulation>>& runs);
 
 }  // namespace trailercert::hybrid
