@@ -14,7 +14,11 @@
 //   SwitchedSystem sys = lattice_switched_system(lattice, c);      // the maps Phi_m
 //   StabilityAnalysis a = analyze(sys, {}, AnalysisOptions{});      // CQLF, graph MLF, JSR bounds
 //   Pruning pr = prune(sys, PruneOptions{});                        // constraints that make it stable
-//   write hybrid_certificate_json(sys, pr, ...)                     // the checker proves its LMIs
+//   if (pr.certified) {
+//     nlohmann::json rules = constraints_json(pr.constraints, pr.system);   // lattice plan --constraints
+//     nlohmann::json cert = hybrid_certificate_json(pr, lattice.vehicle, c, "lattice.json",
+//                                                   fingerprint(lattice_text), version);  // check it
+//   }
 //
 // Three tests of stability (docs/hybrid.md):
 //   1. common quadratic Lyapunov function:  Phi_m' P Phi_m <= rho^2 P for every allowed m;
