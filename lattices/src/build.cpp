@@ -435,11 +435,7 @@ Validation validate_primitive(const Lattice& lattice, const Primitive& p) {
     const double h = (from_end ? -1.0 : 1.0) * (p.s[k + 1] - p.s[k]) / sub;
     const double u = p.u[k];
     for (int i = 0; i < sub; ++i) {
-      const Eigen::VectorXd k1 = primitive_rates(veh, p.direction, z, u);
-      const Eigen::VectorXd k2 = primitive_rates(veh, p.direction, z + 0.5 * h * k1, u);
-      const Eigen::VectorXd k3 = primitive_rates(veh, p.direction, z + 0.5 * h * k2, u);
-      const Eigen::VectorXd k4 = primitive_rates(veh, p.direction, z + h * k3, u);
-      z += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+      z = primitive_step(veh, p.direction, z, u, h);
       check_state(z, u);
     }
     const std::size_t reached = from_end ? k : k + 1;

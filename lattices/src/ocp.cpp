@@ -391,6 +391,14 @@ Eigen::VectorXd primitive_rates(const VehicleGeometry& vehicle, int direction, c
   return dz;
 }
 
+Eigen::VectorXd primitive_step(const VehicleGeometry& vehicle, int direction, const Eigen::VectorXd& z, double u, double h) {
+  const Eigen::VectorXd k1 = primitive_rates(vehicle, direction, z, u);
+  const Eigen::VectorXd k2 = primitive_rates(vehicle, direction, z + 0.5 * h * k1, u);
+  const Eigen::VectorXd k3 = primitive_rates(vehicle, direction, z + 0.5 * h * k2, u);
+  const Eigen::VectorXd k4 = primitive_rates(vehicle, direction, z + h * k3, u);
+  return z + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+}
+
 Eigen::VectorXd vertex_vector(const VehicleGeometry& vehicle, const LatticeSpec& spec, double x, double y,
                               double theta, int state) {
   const Eigen::Index n = static_cast<Eigen::Index>(vehicle.num_trailers());

@@ -48,6 +48,25 @@ hy::ControllerCertificate forward() {
   return hy::read_controller_certificate(kSource + "/certificates/examples/truck-dolly-trailer-forward.json");
 }
 
+// Every parameter of a dense re-integration of p's nominal (m RK4 steps from each sample, with
+// the sample's control) lies within the extent's proved bounds.
+void expect_dense_nominal_inside(const lat::Lattice& l, const lat::Primitive& p, const hy::PrimitiveExtent& e, int m,
+                                 double limit, const std::string& what) {
+  for (std::size_t k = 0; k + 1 < p.s.size(); ++k) {
+    Eigen::VectorXd z = p.z[k];
+    const double h = (p.s[k + 1] - p.s[k]) / m;
+    for (int i = 0; i < m; ++i) {
+      z = lat::primitive_step(l.vehicle, p.direction, z, p.u[k], h);
+      const std::vector<double> q = hy::primitive_parameters(l.vehicle, p.direction, z, limit);
+      for (std::size_t j = 0; j < q.size(); ++j) {
+        if (std::isfinite(q[j])) {
+          EXPECT_LE(std::abs(q[j]), e.proved_max[j]) << p.id << " " << what << " interval " << k;
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 
 // The proved extent contains the samples and every point of a dense re-integration of the
@@ -60,24 +79,7 @@ TEST(Extent, ProvedEnclosureContainsSamplesAndDenseReintegration) {
     const hy::PrimitiveExtent e = hy::primitive_extent(l.vehicle, p);
     representable += e.representable ? 1 : 0;
     for (std::size_t i = 0; i < e.proved_max.size(); ++i) EXPECT_GE(e.proved_max[i], e.sample_max[i]);
-    if (p.id % 16 != 5) continue;  // the dense check on a sixteenth of them
-    for (std::size_t k = 0; k + 1 < p.s.size(); ++k) {
-      Eigen::VectorXd z = p.z[k];
-      const double h = (p.s[k + 1] - p.s[k]) / 32;
-      for (int i = 0; i < 32; ++i) {
-        const Eigen::VectorXd k1 = lat::primitive_rates(l.vehicle, p.direction, z, p.u[k]);
-        const Eigen::VectorXd k2 = lat::primitive_rates(l.vehicle, p.direction, z + 0.5 * h * k1, p.u[k]);
-        const Eigen::VectorXd k3 = lat::primitive_rates(l.vehicle, p.direction, z + 0.5 * h * k2, p.u[k]);
-        const Eigen::VectorXd k4 = lat::primitive_rates(l.vehicle, p.direction, z + h * k3, p.u[k]);
-        z += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
-        const std::vector<double> q = hy::primitive_parameters(l.vehicle, p.direction, z, limit);
-        for (std::size_t j = 0; j < q.size(); ++j) {
-          if (std::isfinite(q[j])) {
-            EXPECT_LE(std::abs(q[j]), e.proved_max[j]) << p.id << " interval " << k;
-          }
-        }
-      }
-    }
+    if (p.id % 16 == 5) expect_dense_nominal_inside(l, p, e, 32, limit, "");  // on a sixteenth of them
   }
   // The default lattice turns more sharply than any circular equilibrium: only primitives whose
   // curvature stays below the equilibrium limit (straight ones, lane changes) are representable.
@@ -90,6 +92,7 @@ TEST(Extent, ProvedEnclosureContainsSamplesAndDenseReintegration) {
 // coarse samples, or the primitive is refused as bad input — never an unchecked bound.
 TEST(Extent, CoarseSamplesAreEnclosedOrRefused) {
   const lat::Lattice& l = default_lattice();
+  const double limit = trailercert::equilibrium_curvature_limit(l.vehicle);
   int proved = 0, refused = 0;
   for (int id : {5, 6, 133}) {
     const lat::Primitive& fine = l.primitives[static_cast<std::size_t>(id)];
@@ -111,23 +114,7 @@ TEST(Extent, CoarseSamplesAreEnclosedOrRefused) {
         continue;
       }
       ++proved;
-      for (std::size_t k = 0; k + 1 < p.s.size(); ++k) {
-        Eigen::VectorXd z = p.z[k];
-        const double h = (p.s[k + 1] - p.s[k]) / 64;
-        for (int i = 0; i < 64; ++i) {
-          const Eigen::VectorXd k1 = lat::primitive_rates(l.vehicle, p.direction, z, p.u[k]);
-          const Eigen::VectorXd k2 = lat::primitive_rates(l.vehicle, p.direction, z + 0.5 * h * k1, p.u[k]);
-          const Eigen::VectorXd k3 = lat::primitive_rates(l.vehicle, p.direction, z + 0.5 * h * k2, p.u[k]);
-          const Eigen::VectorXd k4 = lat::primitive_rates(l.vehicle, p.direction, z + h * k3, p.u[k]);
-          z += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
-          const std::vector<double> q = hy::primitive_parameters(l.vehicle, p.direction, z);
-          for (std::size_t j = 0; j < q.size(); ++j) {
-            if (std::isfinite(q[j])) {
-              EXPECT_LE(std::abs(q[j]), e.proved_max[j]) << id << " stride " << stride << " interval " << k;
-            }
-          }
-        }
-      }
+      expect_dense_nominal_inside(l, p, e, 64, limit, "stride " + std::to_string(stride));
     }
   }
   std::cout << "coarse primitives: " << proved << " enclosed, " << refused << " refused\n";
@@ -167,11 +154,7 @@ TEST(TransitionMap, LiouvilleAndConvergence) {
       for (int i = 0; i <= m; ++i) {
         tr.push_back(trace_at(z));
         if (i == m) break;
-        const Eigen::VectorXd k1 = lat::primitive_rates(l.vehicle, p.direction, z, p.u[k]);
-        const Eigen::VectorXd k2 = lat::primitive_rates(l.vehicle, p.direction, z + 0.5 * h * k1, p.u[k]);
-        const Eigen::VectorXd k3 = lat::primitive_rates(l.vehicle, p.direction, z + 0.5 * h * k2, p.u[k]);
-        const Eigen::VectorXd k4 = lat::primitive_rates(l.vehicle, p.direction, z + h * k3, p.u[k]);
-        z += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+        z = lat::primitive_step(l.vehicle, p.direction, z, p.u[k], h);
       }
       for (int i = 0; i < m; i += 2) integral += h / 3.0 * (tr[i] + 4 * tr[i + 1] + tr[i + 2]);
     }

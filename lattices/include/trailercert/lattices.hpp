@@ -125,6 +125,8 @@ OcpResult solve_ocp(const VehicleGeometry& vehicle, const LatticeSpec& spec, con
 
 // The spatial dynamics dz/ds for direction d (templated model of the models module).
 Eigen::VectorXd primitive_rates(const VehicleGeometry& vehicle, int direction, const Eigen::VectorXd& z, double u);
+// One classical RK4 step of primitive_rates over h (h < 0 steps backwards in s).
+Eigen::VectorXd primitive_step(const VehicleGeometry& vehicle, int direction, const Eigen::VectorXd& z, double u, double h);
 
 // ---------------------------------------------------------------------------------------------
 // The lattice

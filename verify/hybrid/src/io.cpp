@@ -200,13 +200,6 @@ json constraints_json(const Constraints& constraints, const SwitchedSystem& sys)
 
 namespace trailercert::hybrid {
 
-double edge_perturbation(const Eigen::MatrixXd& P_to, const Eigen::MatrixXd& Phi, double radius) {
-  // |D' P Phi + Phi' P D + D' P D|_2 <= |P|_2 |D|_2 (2 |Phi|_2 + |D|_2) with |P|_2 <= sum|P|,
-  // |Phi|_2 <= sum|Phi| and |D|_2 <= |D|_F <= n r (docs/certificate-format.md, "edge-lmi").
-  const double n = static_cast<double>(Phi.rows());
-  return P_to.cwiseAbs().sum() * n * radius * (2.0 * Phi.cwiseAbs().sum() + n * radius);
-}
-
 json hybrid_certificate_json(const Pruning& pruning, const VehicleGeometry& vehicle,
                              const std::vector<ControllerCertificate>& controllers, const std::string& lattice_source,
                              const std::string& lattice_fingerprint, const std::string& tool_version) {
@@ -218,15 +211,7 @@ json hybrid_certificate_json(const Pruning& pruning, const VehicleGeometry& vehi
   const double rho = L.rho;
   double min_P = std::numeric_limits<double>::infinity();
   for (const Eigen::MatrixXd& P : L.P) min_P = std::min(min_P, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(P).eigenvalues()(0));
-  double min_edge = std::numeric_limits<double>::infinity();
-  for (const Graph::Edge& e : g.edges) {
-    const Mode& m = sys.modes[static_cast<std::size_t>(e.mode)];
-    const Eigen::MatrixXd& Pa = L.P[static_cast<std::size_t>(e.from)];
-    const Eigen::MatrixXd& Pb = L.P[static_cast<std::size_t>(e.to)];
-    const Eigen::MatrixXd M = rho * rho * Pa - m.Phi.transpose() * Pb * m.Phi;
-    const double lambda = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (M + M.transpose())).eigenvalues()(0);
-    min_edge = std::min(min_edge, lambda - edge_perturbation(Pb, m.Phi, m.radius));
-  }
+  const double min_edge = edge_slack(sys, g, L.P, rho).slack;
   if (!(min_P > 0.0) || !(min_edge > 0.0)) {
     throw std::runtime_error("hybrid_certificate_json: no positive margin (P: " + std::to_string(min_P) + ", edges: " + std::to_string(min_edge) + ")");
   }

@@ -25,11 +25,7 @@ sim::ReferencePath reference_of(const VehicleGeometry& vehicle, const lattice::P
     for (int i = 0; i < kSub; ++i) {
       states.push_back(z);
       us.push_back(p.u[k]);
-      const Eigen::VectorXd k1 = lattice::primitive_rates(vehicle, p.direction, z, p.u[k]);
-      const Eigen::VectorXd k2 = lattice::primitive_rates(vehicle, p.direction, z + 0.5 * h * k1, p.u[k]);
-      const Eigen::VectorXd k3 = lattice::primitive_rates(vehicle, p.direction, z + 0.5 * h * k2, p.u[k]);
-      const Eigen::VectorXd k4 = lattice::primitive_rates(vehicle, p.direction, z + h * k3, p.u[k]);
-      z += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+      z = lattice::primitive_step(vehicle, p.direction, z, p.u[k], h);
     }
   }
   states.push_back(p.z.back());

@@ -187,7 +187,7 @@ LmiOutcome solve_lmis(const SwitchedSystem& sys, int nodes, const std::vector<Gr
     prog.add_psd(P[static_cast<std::size_t>(q)], 1.0, "P >= I");
     prog.add_psd(lmi::AffineMatrix(t) * I - P[static_cast<std::size_t>(q)], 0.0, "P <= t I");
   }
-  const int first_edge = prog.num_variables() >= 0 ? static_cast<int>(prog.constraints().size()) : 0;
+  const std::size_t first_edge = prog.constraints().size();  // the edge blocks follow the node blocks
   for (const Graph::Edge& e : edges) {
     const Eigen::MatrixXd& Phi = sys.modes[static_cast<std::size_t>(e.mode)].Phi;
     prog.add_psd(rho * rho * P[static_cast<std::size_t>(e.from)] - Phi.transpose() * P[static_cast<std::size_t>(e.to)] * Phi,
@@ -218,7 +218,7 @@ LmiOutcome solve_lmis(const SwitchedSystem& sys, int nodes, const std::vector<Gr
   }
   const auto& cert = r.solution.primal_infeasibility_certificate;
   if (!out.feasible && cert.size() == prog.constraints().size()) {
-    for (std::size_t k = 0; k < edges.size(); ++k) out.edge_weight.push_back(std::max(0.0, cert[static_cast<std::size_t>(first_edge) + k].trace()));
+    for (std::size_t k = 0; k < edges.size(); ++k) out.edge_weight.push_back(std::max(0.0, cert[first_edge + k].trace()));
   }
   return out;
 }
@@ -289,6 +289,26 @@ LyapunovResult bisect(const SwitchedSystem& sys, int nodes, const std::vector<Gr
 }
 
 }  // namespace
+
+double edge_perturbation(const Eigen::MatrixXd& P_to, const Eigen::MatrixXd& Phi, double radius) {
+  // |D' P Phi + Phi' P D + D' P D|_2 <= |P|_2 |D|_2 (2 |Phi|_2 + |D|_2) with |P|_2 <= sum|P|,
+  // |Phi|_2 <= sum|Phi| and |D|_2 <= |D|_F <= n r (docs/certificate-format.md, "edge-lmi").
+  const double n = static_cast<double>(Phi.rows());
+  return P_to.cwiseAbs().sum() * n * radius * (2.0 * Phi.cwiseAbs().sum() + n * radius);
+}
+
+EdgeSlack edge_slack(const SwitchedSystem& sys, const Graph& graph, const std::vector<Eigen::MatrixXd>& P, double rho) {
+  EdgeSlack room{std::numeric_limits<double>::infinity(), 0.0};
+  for (const Graph::Edge& e : graph.edges) {
+    const Mode& m = sys.modes[static_cast<std::size_t>(e.mode)];
+    const Eigen::MatrixXd& Pb = P[static_cast<std::size_t>(e.to)];
+    const Eigen::MatrixXd M = rho * rho * P[static_cast<std::size_t>(e.from)] - m.Phi.transpose() * Pb * m.Phi;
+    const double delta = edge_perturbation(Pb, m.Phi, m.radius);
+    room.largest_perturbation = std::max(room.largest_perturbation, delta);
+    room.slack = std::min(room.slack, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (M + M.transpose())).eigenvalues()(0) - delta);
+  }
+  return room;
+}
 
 LyapunovResult common_lyapunov(const SwitchedSystem& sys, const Graph& graph, const AnalysisOptions& options) {
   std::set<int> modes;
@@ -457,18 +477,11 @@ Pruning prune(const SwitchedSystem& input, const PruneOptions& options,
     for (int attempt = 0; attempt < 4; ++attempt) {
       pr.certificate = graph_lyapunov(sys, g, strict, rho);
       if (!pr.certificate.feasible) break;
-      double needed = 0.0, slack = std::numeric_limits<double>::infinity();
-      for (const Graph::Edge& e : g.edges) {
-        const Mode& m = sys.modes[static_cast<std::size_t>(e.mode)];
-        const Eigen::MatrixXd& Pb = pr.certificate.P[static_cast<std::size_t>(e.to)];
-        const Eigen::MatrixXd M = rho * rho * pr.certificate.P[static_cast<std::size_t>(e.from)] - m.Phi.transpose() * Pb * m.Phi;
-        const double delta = edge_perturbation(Pb, m.Phi, m.radius);
-        needed = std::max(needed, delta);
-        slack = std::min(slack, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (M + M.transpose())).eigenvalues()(0) - delta);
-      }
-      if (slack > 0.0) break;
-      strict.margin = std::max(2.0 * strict.margin, 4.0 * needed);
-      say("the maps' radii need an edge margin of " + std::to_string(needed) + ": solving again with " + std::to_string(strict.margin));
+      const EdgeSlack room = edge_slack(sys, g, pr.certificate.P, rho);
+      if (room.slack > 0.0) break;
+      strict.margin = std::max(2.0 * strict.margin, 4.0 * room.largest_perturbation);
+      say("the maps' radii need an edge margin of " + std::to_string(room.largest_perturbation) + ": solving again with " +
+          std::to_string(strict.margin));
       pr.certificate.feasible = false;
     }
     pr.certified = pr.certificate.feasible;

@@ -243,6 +243,14 @@ Pruning prune(const SwitchedSystem& sys, const PruneOptions& options = {},
 // What entrywise errors of at most `radius` in Phi can change Phi' P_to Phi, in the 2-norm:
 // sum|P_to| n r (2 sum|Phi| + n r) (docs/certificate-format.md, hybrid "edge-lmi").
 double edge_perturbation(const Eigen::MatrixXd& P_to, const Eigen::MatrixXd& Phi, double radius);
+// Over the graph's edges with one P per node, in double: the smallest
+// lambda_min(rho^2 P_a - Phi' P_b Phi) - edge_perturbation (> 0: every edge LMI has room for the
+// maps' radii), and the largest edge_perturbation.
+struct EdgeSlack {
+  double slack = 0.0;
+  double largest_perturbation = 0.0;
+};
+EdgeSlack edge_slack(const SwitchedSystem& sys, const Graph& graph, const std::vector<Eigen::MatrixXd>& P, double rho);
 
 // The primitive constraints file (format "trailercert-constraints", version 1) that
 // lattice::load_constraints reads.
