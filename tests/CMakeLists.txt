@@ -9,7 +9,16 @@ function(trailercert_add_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   trailercert_use_build_flags(${name})
-  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+  # `slow` tests start first under ctest -j: a clean build has no CTestCostData.txt, and the
+  # longest test (two minutes in Release) started last kept one core idle at the end of the run.
+  set(cost 0)
+  if("slow" IN_LIST T_LABELS)
+    set(cost 100)
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" COST ${cost} DISCOVERY_TIMEOUT 60)
+  if("fast" IN_LIST T_LABELS)
+    set_property(GLOBAL APPEND PROPERTY TRAILERCERT_FAST_TEST_TARGETS ${name})
+  endif()
 endfunction()
 
 set(TRAILERCERT_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
@@ -29,3 +38,12 @@ add_subdirectory(simulate)
 add_subdirectory(certificates)
 add_subdirectory(lattices)
 add_subdirectory(hybrid)
+
+# `fast_tests` builds what `ctest -L fast` runs and nothing else (no slow, sdplib or benchmark
+# executables): the sanitizer step of tools/run-tests.sh builds this target only, since an
+# unoptimized ASan + UBSan build of everything costs minutes for tests it never runs.  Every
+# trailercert_add_test(... LABELS fast) executable is listed automatically; a fast add_test()
+# that runs another target appends it to TRAILERCERT_FAST_TEST_TARGETS beside its add_test().
+get_property(trailercert_fast_test_targets GLOBAL PROPERTY TRAILERCERT_FAST_TEST_TARGETS)
+add_custom_target(fast_tests)
+add_dependencies(fast_tests ${trailercert_fast_test_targets})

@@ -20,3 +20,11 @@ target_link_libraries(trailercert-check PRIVATE trailercert::check CLI11::CLI11)
 target_compile_definitions(trailercert-check PRIVATE TRAILERCERT_VERSION="${PROJECT_VERSION}")
 trailercert_use_build_flags(trailercert-check)
 install(TARGETS trailercert-check EXPORT trailercertTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The SDP solver alone: the solver library, CLI11 and nlohmann-json (tests/cli checks its link
+# line).  tools/benchmarks/sdp.py times it against CSDP and SDPA, whole process.
+add_executable(trailercert-sdp trailercert-sdp/main.cpp trailercert/sdp_commands.cpp)
+target_link_libraries(trailercert-sdp PRIVATE trailercert::sdp CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(trailercert-sdp PRIVATE TRAILERCERT_VERSION="${PROJECT_VERSION}")
+trailercert_use_build_flags(trailercert-sdp)
+install(TARGETS trailercert-sdp EXPORT trailercertTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

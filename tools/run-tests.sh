@@ -13,8 +13,20 @@ cmake --build build -j "$jobs"
 ctest --test-dir build -j "$jobs" --output-on-failure --timeout 1200
 
 echo "== ASan + UBSan build, fast tests"
-cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DTRAILERCERT_SANITIZE=ON -DTRAILERCERT_WERROR=ON
-cmake --build build-sanitize -j "$jobs"
+# Only the target fast_tests (what `ctest -L fast` runs), not the slow, sdplib and benchmark
+# executables.  -g1: line tables are all ASan and UBSan need for file:line in their reports;
+# full -g makes the objects twice as large and the build slower.
+cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-g1 \
+  -DTRAILERCERT_SANITIZE=ON -DTRAILERCERT_WERROR=ON
+cmake --build build-sanitize -j "$jobs" --target fast_tests
+# A fast test whose executable fast_tests missed would silently vanish from `ctest -L fast`:
+# both builds must list the same fast tests.
+fast_release=$(ctest --test-dir build -N -L fast | grep -c ' Test *#')
+fast_sanitize=$(ctest --test-dir build-sanitize -N -L fast | grep -c ' Test *#')
+if [ "$fast_release" -ne "$fast_sanitize" ]; then
+  echo "run-tests: the sanitizer build has $fast_sanitize fast tests, the Release build $fast_release" >&2
+  exit 1
+fi
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-sanitize -L fast -j "$jobs" --output-on-failure --timeout 1200
 

@@ -17,6 +17,7 @@ target_compile_definitions(test_check PRIVATE
 add_test(NAME CheckerIndependence.LinksOnlyFormatModelsAndGmp
   COMMAND sh -c "ldd \"$1\" | grep -E 'nlopt|ipopt|cholmod|suitesparse' && exit 1; nm -C \"$1\" | grep -E 'trailercert::(sdp|lmi|lq|ldi|sim|report)::|trailercert::certify\\(|trailercert::certificate_json' && exit 1; exit 0" sh $<TARGET_FILE:trailercert-check>)
 set_tests_properties(CheckerIndependence.LinksOnlyFormatModelsAndGmp PROPERTIES LABELS "fast;cli")
+set_property(GLOBAL APPEND PROPERTY TRAILERCERT_FAST_TEST_TARGETS trailercert-check)  # see fast_tests
 
 # Every shipped example certificate passes `trailercert check` (the CI step users copy).
 file(GLOB TRAILERCERT_EXAMPLE_CERTIFICATES ${PROJECT_SOURCE_DIR}/certificates/examples/*.json)

@@ -2,9 +2,17 @@ trailercert_add_test(test_cli
   SOURCES test_cli.cpp
   LIBS nlohmann_json::nlohmann_json
   LABELS "cli;fast")
-add_dependencies(test_cli trailercert trailercert-check)
+add_dependencies(test_cli trailercert trailercert-check trailercert-sdp)
 target_compile_definitions(test_cli PRIVATE
   TRAILERCERT_CLI="$<TARGET_FILE:trailercert>"
   TRAILERCERT_CHECK_CLI="$<TARGET_FILE:trailercert-check>"
+  TRAILERCERT_SDP_CLI="$<TARGET_FILE:trailercert-sdp>"
   TRAILERCERT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/certificates/examples"
   TRAILERCERT_VEHICLES_DIR="${PROJECT_SOURCE_DIR}/models/vehicles")
+
+# trailercert-sdp is the solver alone: no Ipopt, MUMPS, NLopt, yaml-cpp or GMP on its link line and
+# none of the other modules' code in it (what the SDP benchmark's whole-process times rely on).
+add_test(NAME SdpExecutable.LinksOnlyTheSolver
+  COMMAND sh -c "ldd \"$1\" | grep -E 'ipopt|mumps|nlopt|yaml|gmp' && exit 1; nm -C \"$1\" | grep -E 'trailercert::(lmi|lq|ldi|sim|report|check|certificate|lattice|hybrid)::|trailercert::InputError' && exit 1; \"$1\" --help | grep -q Usage" sh $<TARGET_FILE:trailercert-sdp>)
+set_tests_properties(SdpExecutable.LinksOnlyTheSolver PROPERTIES LABELS "fast;cli")
+set_property(GLOBAL APPEND PROPERTY TRAILERCERT_FAST_TEST_TARGETS trailercert-sdp)  # see fast_tests

@@ -176,49 +176,63 @@ fs::path write_file(const std::string& name, const std::string& text) {
 }
 }  // namespace
 
+// `trailercert sdp solve` and the standalone `trailercert-sdp` are one command: every SDP test
+// runs both.
+const std::string kSdpSolveCommands[] = {std::string(TRAILERCERT_CLI) + " sdp solve",
+                                         std::string(TRAILERCERT_SDP_CLI)};
+
 TEST(Cli, SdpSolveJsonKeys) {
-  // min x s.t. [[x, 1], [1, x]] ⪰ 0  → x = 1 (the primal objective), dual objective 1.
-  const fs::path f = write_file("small.dat-s", "1\n1\n2\n1.0\n0 1 1 2 -1.0\n1 1 1 1 1.0\n1 1 2 2 1.0\n");
-  CliRun r = run("sdp solve " + f.string() + " --json");
-  ASSERT_EQ(r.code, 0) << r.err;
-  auto j = nlohmann::json::parse(r.out);
-  EXPECT_EQ(j["status"], "solved");
-  EXPECT_NEAR(j["primal_objective"].get<double>(), 1.0, 1e-7);
-  EXPECT_NEAR(j["dual_objective"].get<double>(), 1.0, 1e-7);
-  ASSERT_EQ(j["dimacs"].size(), 6u);
-  for (const auto& e : j["dimacs"]) EXPECT_LE(std::fabs(e.get<double>()), 1e-7);
-  EXPECT_GT(j["iterations"].get<int>(), 0);
-  EXPECT_GE(j["seconds"].get<double>(), 0.0);
-  for (const char* key : {"message", "phase_seconds", "schur_complement", "variables", "blocks", "file"})
-    EXPECT_TRUE(j.contains(key)) << key;
-  EXPECT_EQ(j["variables"], 1);
-  EXPECT_EQ(j["schur_complement"], "dense");
-  CliRun text = run("sdp solve " + f.string() + " --tol 1e-6 --max-iter 50");
-  EXPECT_EQ(text.code, 0) << text.err;
-  EXPECT_NE(text.out.find("primal objective"), std::string::npos);
+  for (const std::string& solve : kSdpSolveCommands) {
+    SCOPED_TRACE(solve);
+    // min x s.t. [[x, 1], [1, x]] ⪰ 0  → x = 1 (the primal objective), dual objective 1.
+    const fs::path f = write_file("small.dat-s", "1\n1\n2\n1.0\n0 1 1 2 -1.0\n1 1 1 1 1.0\n1 1 2 2 1.0\n");
+    CliRun r = run(f.string() + " --json", solve);
+    ASSERT_EQ(r.code, 0) << r.err;
+    auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["status"], "solved");
+    EXPECT_NEAR(j["primal_objective"].get<double>(), 1.0, 1e-7);
+    EXPECT_NEAR(j["dual_objective"].get<double>(), 1.0, 1e-7);
+    ASSERT_EQ(j["dimacs"].size(), 6u);
+    for (const auto& e : j["dimacs"]) EXPECT_LE(std::fabs(e.get<double>()), 1e-7);
+    EXPECT_GT(j["iterations"].get<int>(), 0);
+    EXPECT_GE(j["seconds"].get<double>(), 0.0);
+    for (const char* key : {"message", "phase_seconds", "schur_complement", "variables", "blocks", "file"})
+      EXPECT_TRUE(j.contains(key)) << key;
+    EXPECT_EQ(j["variables"], 1);
+    EXPECT_EQ(j["schur_complement"], "dense");
+    CliRun text = run(f.string() + " --tol 1e-6 --max-iter 50", solve);
+    EXPECT_EQ(text.code, 0) << text.err;
+    EXPECT_NE(text.out.find("primal objective"), std::string::npos);
+  }
 }
 
 TEST(Cli, SdpSolveInfeasibleIsANegativeAnswer) {
-  // F₁ = 0 and F₀ = diag(1, −1): Z = −F₀ is never PSD → primal infeasible, exit 1.
-  const fs::path f = write_file("infeasible.dat-s", "1\n1\n2\n0.0\n0 1 1 1 1.0\n0 1 2 2 -1.0\n");
-  CliRun r = run("sdp solve " + f.string() + " --json");
-  EXPECT_EQ(r.code, 1) << r.out << r.err;
-  EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "primal-infeasible");
+  for (const std::string& solve : kSdpSolveCommands) {
+    SCOPED_TRACE(solve);
+    // F₁ = 0 and F₀ = diag(1, −1): Z = −F₀ is never PSD → primal infeasible, exit 1.
+    const fs::path f = write_file("infeasible.dat-s", "1\n1\n2\n0.0\n0 1 1 1 1.0\n0 1 2 2 -1.0\n");
+    CliRun r = run(f.string() + " --json", solve);
+    EXPECT_EQ(r.code, 1) << r.out << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "primal-infeasible");
+  }
 }
 
 TEST(Cli, SdpSolveMalformedFileExitsTwoWithLine) {
-  const fs::path f = write_file("bad.dat-s", "1\n1\n2\n1.0\n1 1 1 2 1.0\n1 1 2 1 2.0\n");
-  CliRun r = run("sdp solve " + f.string());
-  EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find(":6:"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("already given on line 5"), std::string::npos) << r.err;
-  EXPECT_TRUE(r.out.empty());
-  EXPECT_EQ(run("sdp solve /nonexistent.dat-s").code, 2);
-  const fs::path good = write_file("good.dat-s", "1\n1\n1\n1.0\n1 1 1 1 1.0\n");
-  CliRun tol = run("sdp solve " + good.string() + " --tol 0");
-  EXPECT_EQ(tol.code, 2);
-  EXPECT_NE(tol.err.find("--tol"), std::string::npos) << tol.err;
-  EXPECT_EQ(run("sdp solve " + good.string() + " --max-iter 0").code, 2);
+  for (const std::string& solve : kSdpSolveCommands) {
+    SCOPED_TRACE(solve);
+    const fs::path f = write_file("bad.dat-s", "1\n1\n2\n1.0\n1 1 1 2 1.0\n1 1 2 1 2.0\n");
+    CliRun r = run(f.string(), solve);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find(":6:"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("already given on line 5"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty());
+    EXPECT_EQ(run("/nonexistent.dat-s", solve).code, 2);
+    const fs::path good = write_file("good.dat-s", "1\n1\n1\n1.0\n1 1 1 1 1.0\n");
+    CliRun tol = run(good.string() + " --tol 0", solve);
+    EXPECT_EQ(tol.code, 2);
+    EXPECT_NE(tol.err.find("--tol"), std::string::npos) << tol.err;
+    EXPECT_EQ(run(good.string() + " --max-iter 0", solve).code, 2);
+  }
 }
 
 namespace {

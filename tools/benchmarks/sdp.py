@@ -4,7 +4,8 @@ and writes docs/benchmarks/sdp.md.  Regenerate with:
 
     python3 tools/benchmarks/sdp.py --build build
 
-Each solver runs as its own process (as a user would run it); the time is the best wall time of
+Each solver runs as its own process (as a user would run it; ours is build/tools/trailercert-sdp,
+the solver's own executable, as CSDP's and SDPA's are theirs); the time is the best wall time of
 --repeat runs, the peak memory the resident set size reported by /usr/bin/time.  The Google
 Benchmark section comes from build/tests/sdp/bench_sdp (in-process, median of repetitions).
 """
@@ -42,7 +43,7 @@ def timed(cmd, repeat):
 
 
 def run_ours(exe, path, repeat):
-    t, mem, out = timed([exe, "sdp", "solve", path, "--json"], repeat)
+    t, mem, out = timed([exe, path, "--json"], repeat)
     try:
         j = json.loads(out[out.index("{"):out.rindex("}") + 1])
     except ValueError:
@@ -107,7 +108,7 @@ def main():
     ap.add_argument("--out", default=os.path.join(os.path.dirname(__file__), "..", "..", "docs", "benchmarks", "sdp.md"))
     ap.add_argument("--repeat", type=int, default=3)
     args = ap.parse_args()
-    exe = os.path.join(args.build, "tools", "trailercert")
+    exe = os.path.join(args.build, "tools", "trailercert-sdp")
     sdplib = os.path.join(args.shared, "data", "sdplib")
     lmi = os.path.join(args.shared, "data", "lmi")
     table = {}

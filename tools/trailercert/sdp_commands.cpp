@@ -1,9 +1,12 @@
-// `trailercert sdp solve FILE.dat-s`: our interior-point solver on an SDPA sparse file.
+// `trailercert sdp solve FILE.dat-s` and `trailercert-sdp FILE.dat-s` (sdp_cli.hpp): our
+// interior-point solver on an SDPA sparse file.  Uses nothing of the other modules, not even
+// InputError, so that trailercert-sdp links the solver alone.
 #include <cmath>
-#include <iomanip>
 #include <iostream>
+#include <memory>
 
 #include "cli.hpp"
+#include "sdp_cli.hpp"
 #include "trailercert/sdp.hpp"
 
 namespace trailercert::cli {
@@ -45,10 +48,11 @@ int run_sdp_solve(const SdpSolveOptions& o) {
     const std::string option = why.rfind("tolerance", 0) == 0 ? "--tol"
                                : why.rfind("max_iterations", 0) == 0 ? "--max-iter"
                                                                      : "--time-limit";
-    bad_option(option, option == "--tol" ? std::to_string(o.tolerance)
-                       : option == "--max-iter" ? std::to_string(o.max_iterations)
-                                                : std::to_string(o.time_limit),
-               why);
+    const std::string value = option == "--tol"        ? std::to_string(o.tolerance)
+                              : option == "--max-iter" ? std::to_string(o.max_iterations)
+                                                       : std::to_string(o.time_limit);
+    std::cerr << "error: <command line>: " << option << " = " << value << ": " << why << '\n';
+    return kBadInput;
   }
   sdp::Problem problem;
   try {
@@ -77,7 +81,7 @@ int run_sdp_solve(const SdpSolveOptions& o) {
     j["blocks"] = problem.blocks.size();
     if (info.status == sdp::Status::primal_infeasible || info.status == sdp::Status::dual_infeasible)
       j["certificate_residual"] = finite_or_null(r.solution.certificate_residual);
-    print_json(j);
+    std::cout << j.dump(2) << '\n';
   } else {
     std::cout << info.FullReport();
   }
@@ -86,23 +90,26 @@ int run_sdp_solve(const SdpSolveOptions& o) {
 
 }  // namespace
 
+void configure_sdp_solve(CLI::App& command, int& exit_code) {
+  auto opts = std::make_shared<SdpSolveOptions>();
+  command.add_option("file", opts->file, "SDPA sparse file (.dat-s)")->required();
+  command.add_flag("--json", opts->json, "machine-readable output");
+  command.add_option("--tol", opts->tolerance, "tolerance on all six DIMACS errors")->capture_default_str();
+  command.add_option("--max-iter", opts->max_iterations, "iteration limit")->capture_default_str();
+  command.add_option("--time-limit", opts->time_limit, "seconds, 0 for none")->capture_default_str();
+  command.add_option("--linear-solver", opts->linear_solver, "Schur complement factorization")
+      ->check(CLI::IsMember({"automatic", "dense", "sparse"}))
+      ->capture_default_str();
+  command.add_flag("--verbose", opts->verbose, "one line per iteration on stderr");
+  command.footer("Exit codes: 0 solved, 1 primal or dual infeasible (certificate found), 2 bad input,\n"
+                 "3 not solved to the tolerance (inaccurate, limits, numerical trouble).");
+  command.callback([opts, &exit_code] { exit_code = run_sdp_solve(*opts); });
+}
+
 void add_sdp_commands(CLI::App& app, int& exit_code) {
   CLI::App* sdp = app.add_subcommand("sdp", "Our interior-point semidefinite programming solver");
   sdp->require_subcommand(1);
-  auto opts = std::make_shared<SdpSolveOptions>();
-  CLI::App* solve = sdp->add_subcommand("solve", "Solve an SDP in SDPA sparse format (.dat-s)");
-  solve->add_option("file", opts->file, "SDPA sparse file (.dat-s)")->required();
-  solve->add_flag("--json", opts->json, "machine-readable output");
-  solve->add_option("--tol", opts->tolerance, "tolerance on all six DIMACS errors")->capture_default_str();
-  solve->add_option("--max-iter", opts->max_iterations, "iteration limit")->capture_default_str();
-  solve->add_option("--time-limit", opts->time_limit, "seconds, 0 for none")->capture_default_str();
-  solve->add_option("--linear-solver", opts->linear_solver, "Schur complement factorization")
-      ->check(CLI::IsMember({"automatic", "dense", "sparse"}))
-      ->capture_default_str();
-  solve->add_flag("--verbose", opts->verbose, "one line per iteration on stderr");
-  solve->footer("Exit codes: 0 solved, 1 primal or dual infeasible (certificate found), 2 bad input,\n"
-                "3 not solved to the tolerance (inaccurate, limits, numerical trouble).");
-  solve->callback([opts, &exit_code] { exit_code = run_sdp_solve(*opts); });
+  configure_sdp_solve(*sdp->add_subcommand("solve", "Solve an SDP in SDPA sparse format (.dat-s)"), exit_code);
 }
 
 }  // namespace trailercert::cli
