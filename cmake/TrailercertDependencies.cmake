@@ -29,6 +29,15 @@ if(NOT TARGET NLopt::nlopt_cxx)
 endif()
 trailercert_require(NLopt_FOUND "NLopt with its C++ interface (global optimization of LDI bounds)" libnlopt-cxx-dev)
 
+# The SDP solver's large blocks (OpenBLAS through Debian's alternatives when libopenblas0 is
+# installed, the reference BLAS otherwise).
+find_package(LAPACK QUIET)
+trailercert_require(LAPACK_FOUND "BLAS and LAPACK" liblapack-dev)
+if(NOT TARGET BLAS::BLAS)
+  find_package(BLAS QUIET)
+  trailercert_require(BLAS_FOUND "BLAS" libblas-dev)
+endif()
+
 find_package(Boost 1.74 QUIET)
 trailercert_require(Boost_FOUND "Boost headers" libboost-dev)
 

@@ -8,6 +8,7 @@ PACKAGES=(
   build-essential cmake pkg-config git          # toolchain
   libeigen3-dev                                  # dense linear algebra, autodiff
   libsuitesparse-dev                             # CHOLMOD sparse Cholesky (SDP solver)
+  liblapack-dev libblas-dev                      # the SDP solver's large blocks (OpenBLAS at run time)
   libnlopt-cxx-dev                               # global optimization (LDI bounds)
   coinor-libipopt-dev                            # nonlinear programming (motion primitives)
   libcgal-dev libgmp-dev libmpfr-dev             # exact geometry and rationals (checker)

@@ -14,6 +14,7 @@
 #include <tuple>
 #include <type_traits>
 
+#include "dense_lapack.hpp"
 #include "schur.hpp"
 #include "trailercert/sdp.hpp"
 
@@ -134,6 +135,38 @@ auto view(const Mat& M) {
   if constexpr (N == Eigen::Dynamic) return Eigen::Map<const Mat>(M.data(), M.rows(), M.cols());
   else return Eigen::Map<const Fixed<N>>(M.data());
 }
+// An uninitialized n×n matrix of type M (fixed or dynamic size).
+template <class M>
+M square(Eigen::Index n) {
+  if constexpr (M::SizeAtCompileTime == Eigen::Dynamic) return M(n, n);
+  else return M();
+}
+
+// Rᵀ X R and R X Rᵀ into out: Eigen's products (fixed-size for small blocks), BLAS for large ones
+// (dense_lapack.hpp).
+template <int N, class RM, class XM, class OM>
+void rt_x_r(const RM& R, const XM& X, OM&& out) {
+  if constexpr (N == Eigen::Dynamic)
+    if (R.rows() >= detail::kLapackOrder) return detail::congruence_transposed(R, X, out);
+  out.noalias() = R.transpose() * X * R;
+}
+template <int N, class RM, class XM, class OM>
+void r_x_rt(const RM& R, const XM& X, OM&& out) {
+  if constexpr (N == Eigen::Dynamic)
+    if (R.rows() >= detail::kLapackOrder) return detail::congruence(R, X, out);
+  out.noalias() = R * X * R.transpose();
+}
+// op(A) op(B) into out, likewise.
+template <int N, class AM, class BM, class OM>
+void product(const AM& A, bool ta, const BM& B, bool tb, OM&& out) {
+  if constexpr (N == Eigen::Dynamic)
+    if (A.rows() >= detail::kLapackOrder) return detail::multiply(A, ta, B, tb, out);
+  if (ta && tb) out.noalias() = A.transpose() * B.transpose();
+  else if (ta) out.noalias() = A.transpose() * B;
+  else if (tb) out.noalias() = A * B.transpose();
+  else out.noalias() = A * B;
+}
+
 // Debug builds (the sanitizer run) instantiate sizes 1 and 2 only — their special cases — so
 // that the unoptimized, instrumented object stays small; Release instantiates all eight.
 template <class F>
@@ -602,7 +635,8 @@ void Solver::scaling() {
     with_size(b.n, [&](auto size) {
       constexpr int N = decltype(size)::value;
       using M = std::conditional_t<N == Eigen::Dynamic, Mat, Fixed<N>>;
-      M B = view<N>(b.Lz).transpose() * view<N>(b.Ly);
+      M B = square<M>(b.n);
+      product<N>(view<N>(b.Lz), true, view<N>(b.Ly), false, B);
       M V;
       if constexpr (N == 1) {  // both factors are positive scalars
         b.lambda[0] = B(0, 0);
@@ -618,10 +652,19 @@ void Solver::scaling() {
       } else if (b.lambda.size() == b.n && b.lambda.minCoeff() > 1e-4 * b.lambda.maxCoeff()) {
         // Far from the boundary the eigenvectors of BᵀB = Lᵧᵀ Z Lᵧ are V at a fraction of the
         // SVD's cost; squaring loses the small λ only when they spread over many decades.
-        Eigen::SelfAdjointEigenSolver<M> es(B.transpose() * B);
-        b.lambda = es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
-        V = es.eigenvectors();
-        if (!(b.lambda.minCoeff() > 0)) {
+        bool ok = true;
+        if (b.n >= detail::kLapackOrder) {
+          M btb(b.n, b.n);
+          product<N>(B, true, B, false, btb);
+          Vec squares;
+          ok = detail::symmetric_eigen(btb, squares, V);
+          b.lambda = squares.cwiseMax(0.0).cwiseSqrt();
+        } else {
+          Eigen::SelfAdjointEigenSolver<M> es(B.transpose() * B);
+          b.lambda = es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+          V = es.eigenvectors();
+        }
+        if (!ok || !(b.lambda.minCoeff() > 0)) {
           Eigen::BDCSVD<M> svd(B, Eigen::ComputeFullV);
           b.lambda = svd.singularValues();
           V = svd.matrixV();
@@ -632,12 +675,12 @@ void Solver::scaling() {
         V = svd.matrixV();
       }
       auto R = view<N>(b.R);
-      R.noalias() = view<N>(b.Ly) * V;
+      product<N>(view<N>(b.Ly), false, V, false, R);
       for (int j = 0; j < b.n; ++j) R.col(j) /= std::sqrt(b.lambda[j]);
       view<N>(b.Rt) = R.transpose();
-      view<N>(b.W).noalias() = R * R.transpose();
+      product<N>(R, false, R, true, view<N>(b.W));
       b.rdt.resize(b.n, b.n);
-      view<N>(b.rdt).noalias() = R.transpose() * view<N>(b.rd) * R;  // Rᵀ rd R, for both directions
+      rt_x_r<N>(R, view<N>(b.rd), view<N>(b.rdt));  // Rᵀ rd R, for both directions
     });
   }
   lp_.r = (lp_.y.array() / lp_.z.array()).sqrt();
@@ -754,10 +797,13 @@ void Solver::prepare_tau_elimination() {
     b.F0t.resize(b.n, b.n);
     with_size(b.n, [&](auto size) {
       constexpr int N = decltype(size)::value;
+      using M = std::conditional_t<N == Eigen::Dynamic, Mat, Fixed<N>>;
       const auto R = view<N>(b.R);
-      norm2 += (R.transpose() * view<N>(b.work) * R).squaredNorm();
-      view<N>(b.Qt).noalias() = R.transpose() * view<N>(b.Qz) * R;
-      view<N>(b.F0t).noalias() = R.transpose() * view<N>(b.F0) * R;
+      M scaled = square<M>(b.n);
+      rt_x_r<N>(R, view<N>(b.work), scaled);
+      norm2 += scaled.squaredNorm();
+      rt_x_r<N>(R, view<N>(b.Qz), view<N>(b.Qt));
+      rt_x_r<N>(R, view<N>(b.F0), view<N>(b.F0t));
     });
   }
   for (int l = 0; l < lp_.n; ++l) {
@@ -780,7 +826,7 @@ void Solver::direction(double eta, double rtau) {
       using M = std::conditional_t<N == Eigen::Dynamic, Mat, Fixed<N>>;
       const auto R = view<N>(b.R);
       const M scaled = view<N>(b.G) - eta * view<N>(b.rdt);
-      view<N>(b.dY).noalias() = R * scaled * R.transpose();
+      r_x_rt<N>(R, scaled, view<N>(b.dY));
     });
     for (const Term& t : b.terms)
       if (t.var < m_) rhs_[t.var] += dot_term(t, b.dY);
@@ -847,7 +893,7 @@ void Solver::first_direction(double eta, double rtau) {
       constexpr int N = decltype(size)::value;
       const auto R = view<N>(b.R);
       auto pt = view<N>(b.dZt);
-      pt.noalias() = R.transpose() * view<N>(b.dZ) * R;  // RᵀPR
+      rt_x_r<N>(R, view<N>(b.dZ), pt);  // RᵀPR
       if (!fixed_tau_)
         f0y += (view<N>(b.F0t).array() * (view<N>(b.G) - eta * view<N>(b.rdt) - pt).array()).sum();
     });
@@ -887,7 +933,7 @@ void Solver::finish_direction(bool with_g) {
       auto dyt = view<N>(b.dYt);
       if (with_g) dyt = view<N>(b.G) - view<N>(b.dZt);
       else dyt = -view<N>(b.dZt);
-      view<N>(b.dY).noalias() = R * dyt * R.transpose();
+      r_x_rt<N>(R, dyt, view<N>(b.dY));
     });
   }
   lp_.dzt = lp_.r.cwiseProduct(lp_.dz);
@@ -904,7 +950,7 @@ void Solver::build_direction(const Vec& dx, double dtau, double eta, bool with_g
     with_size(b.n, [&](auto size) {
       constexpr int N = decltype(size)::value;
       const auto R = view<N>(b.R);
-      view<N>(b.dZt).noalias() = R.transpose() * view<N>(b.dZ) * R;
+      rt_x_r<N>(R, view<N>(b.dZ), view<N>(b.dZt));
     });
   }
   lp_.dz = eta * lp_.rd;
@@ -1209,7 +1255,7 @@ Result Solver::run() {
       with_size(b.n, [&](auto size) {
         constexpr int N = decltype(size)::value;
         auto corr = view<N>(b.corr);
-        corr.noalias() = view<N>(b.dYt) * view<N>(b.dZt);
+        product<N>(view<N>(b.dYt), false, view<N>(b.dZt), false, corr);
         if constexpr (N == Eigen::Dynamic) corr = (0.5 * (corr + corr.transpose())).eval();
         else corr = 0.5 * (corr + corr.transpose()).eval();
       });

@@ -1,0 +1,78 @@
+// dense_lapack.hpp through the Fortran interfaces of BLAS and LAPACK.
+#include "dense_lapack.hpp"
+
+#include <cstddef>
+#include <stdexcept>
+#include <vector>
+
+// The Fortran symbols, with the hidden lengths gfortran passes for character arguments.
+extern "C" {
+void dgemm_(const char* transa, const char* transb, const int* m, const int* n, const int* k, const double* alpha,
+            const double* a, const int* lda, const double* b, const int* ldb, const double* beta, double* c,
+            const int* ldc, std::size_t transa_len, std::size_t transb_len);
+void dsyevd_(const char* jobz, const char* uplo, const int* n, double* a, const int* lda, double* w, double* work,
+             const int* lwork, int* iwork, const int* liwork, int* info, std::size_t jobz_len,
+             std::size_t uplo_len);
+}
+
+namespace trailercert::sdp::detail {
+
+namespace {
+
+int as_int(Eigen::Index v) {
+  if (v > Eigen::Index{1} << 30) throw std::length_error("sdp: a block too large for the BLAS interface");
+  return static_cast<int>(v);
+}
+
+}  // namespace
+
+void multiply(ConstMatRef a, bool transpose_a, ConstMatRef b, bool transpose_b, MatRef out) {
+  const int m = as_int(transpose_a ? a.cols() : a.rows());
+  const int k = as_int(transpose_a ? a.rows() : a.cols());
+  const int n = as_int(transpose_b ? b.rows() : b.cols());
+  if ((transpose_b ? b.cols() : b.rows()) != k || out.rows() != m || out.cols() != n)
+    throw std::invalid_argument("sdp: multiply with mismatched sizes");
+  const int lda = as_int(a.outerStride()), ldb = as_int(b.outerStride()), ldc = as_int(out.outerStride());
+  const double one = 1.0, zero = 0.0;
+  const char ta = transpose_a ? 'T' : 'N', tb = transpose_b ? 'T' : 'N';
+  if (m == 0 || n == 0) return;
+  if (k == 0) {
+    out.setZero();
+    return;
+  }
+  dgemm_(&ta, &tb, &m, &n, &k, &one, a.data(), &lda, b.data(), &ldb, &zero, out.data(), &ldc, 1, 1);
+}
+
+void congruence_transposed(ConstMatRef r, ConstMatRef x, MatRef out) {
+  Eigen::MatrixXd xr(x.rows(), r.cols());
+  multiply(x, false, r, false, xr);
+  multiply(r, true, xr, false, out);
+}
+
+void congruence(ConstMatRef r, ConstMatRef x, MatRef out) {
+  Eigen::MatrixXd xrt(x.rows(), r.rows());
+  multiply(x, false, r, true, xrt);
+  multiply(r, false, xrt, false, out);
+}
+
+bool symmetric_eigen(ConstMatRef a, Eigen::VectorXd& values, Eigen::MatrixXd& vectors) {
+  const int n = as_int(a.rows());
+  vectors = a;
+  values.resize(n);
+  if (n == 0) return true;
+  const char jobz = 'V', uplo = 'L';
+  int info = 0, lwork = -1, liwork = -1, iwork_size = 0;
+  double work_size = 0;
+  dsyevd_(&jobz, &uplo, &n, vectors.data(), &n, values.data(), &work_size, &lwork, &iwork_size, &liwork, &info, 1,
+          1);
+  if (info != 0) return false;
+  lwork = static_cast<int>(work_size) + 1;
+  liwork = iwork_size;
+  std::vector<double> work(static_cast<std::size_t>(lwork));
+  std::vector<int> iwork(static_cast<std::size_t>(liwork));
+  dsyevd_(&jobz, &uplo, &n, vectors.data(), &n, values.data(), work.data(), &lwork, iwork.data(), &liwork, &info,
+          1, 1);
+  return info == 0;
+}
+
+}  // namespace trailercert::sdp::detail

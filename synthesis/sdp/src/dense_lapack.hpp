@@ -1,0 +1,33 @@
+// Dense kernels of the large PSD blocks, through the system's BLAS and LAPACK (OpenBLAS on
+// Debian, as for CSDP and SDPA).  Above a few dozen rows an n×n product or eigendecomposition
+// costs more than everything else of an iteration together, and OpenBLAS runs them with the
+// machine's widest vector instructions, which a portable build of Eigen cannot.  Blocks below
+// kLapackOrder — every block the synthesis LMIs have — stay on Eigen, whose results do not depend
+// on which BLAS the machine has (OpenBLAS rounds differently with the CPU and the thread count).
+// 64, not lower: qap6 (one 37×37 block, no interior) ends at 3e-8 on Eigen but, depending on the
+// thread count, at 7e-6 on OpenBLAS; below 64 the gain is small anyway.
+#pragma once
+
+#include <Eigen/Dense>
+
+namespace trailercert::sdp::detail {
+
+inline constexpr Eigen::Index kLapackOrder = 64;
+
+using ConstMatRef = Eigen::Ref<const Eigen::MatrixXd>;
+using MatRef = Eigen::Ref<Eigen::MatrixXd>;
+
+// out = op(A) op(B), op(X) = Xᵀ when the flag is set (dgemm).
+void multiply(ConstMatRef a, bool transpose_a, ConstMatRef b, bool transpose_b, MatRef out);
+
+// out = Rᵀ X R.
+void congruence_transposed(ConstMatRef r, ConstMatRef x, MatRef out);
+
+// out = R X Rᵀ.
+void congruence(ConstMatRef r, ConstMatRef x, MatRef out);
+
+// Eigenvalues (ascending) and orthonormal eigenvectors of the symmetric A, lower triangle read
+// (dsyevd: divide and conquer).  False when LAPACK reports failure.
+bool symmetric_eigen(ConstMatRef a, Eigen::VectorXd& values, Eigen::MatrixXd& vectors);
+
+}  // namespace trailercert::sdp::detail
