@@ -5,7 +5,7 @@
 set -euo pipefail
 
 PACKAGES=(
-  build-essential cmake pkg-config git          # toolchain
+  build-essential cmake ninja-build pkg-config git  # toolchain
   libeigen3-dev                                  # dense linear algebra, autodiff
   libsuitesparse-dev                             # CHOLMOD sparse Cholesky (SDP solver)
   liblapack-dev libblas-dev                      # the SDP solver's large blocks (OpenBLAS at run time)

@@ -6,9 +6,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/bootstrap-debian.sh
 jobs=$(nproc 2>/dev/null || echo 2)
+# Ninja: a target's objects compile while the libraries it links are still being built (Make
+# waits for each whole target), so the one long object, synthesis/sdp/src/solver.cpp, overlaps
+# the rest of the build.  A build directory configured earlier keeps its generator.
+generator() { [ -f "$1/CMakeCache.txt" ] || echo "-GNinja"; }
 
 echo "== Release build, all tests"
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DTRAILERCERT_WERROR=ON
+cmake -S . -B build $(generator build) -DCMAKE_BUILD_TYPE=Release -DTRAILERCERT_WERROR=ON
 cmake --build build -j "$jobs"
 ctest --test-dir build -j "$jobs" --output-on-failure --timeout 1200
 
@@ -16,7 +20,7 @@ echo "== ASan + UBSan build, fast tests"
 # Only the target fast_tests (what `ctest -L fast` runs), not the slow, sdplib and benchmark
 # executables.  -g1: line tables are all ASan and UBSan need for file:line in their reports;
 # full -g makes the objects twice as large and the build slower.
-cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-g1 \
+cmake -S . -B build-sanitize $(generator build-sanitize) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-g1 \
   -DTRAILERCERT_SANITIZE=ON -DTRAILERCERT_WERROR=ON
 cmake --build build-sanitize -j "$jobs" --target fast_tests
 # A fast test whose executable fast_tests missed would silently vanish from `ctest -L fast`:
@@ -31,7 +35,7 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:ha
   ctest --test-dir build-sanitize -L fast -j "$jobs" --output-on-failure --timeout 1200
 
 echo "== libFuzzer (clang, ASan + UBSan): the certificate reader and checker for 60 s"
-CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRAILERCERT_FUZZ=ON -DTRAILERCERT_BUILD_TESTS=OFF
+CXX=clang++ cmake -S . -B build-fuzz $(generator build-fuzz) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRAILERCERT_FUZZ=ON -DTRAILERCERT_BUILD_TESTS=OFF
 cmake --build build-fuzz -j "$jobs" --target fuzz_check
 corpus=$(mktemp -d)
 trap 'rm -rf "$corpus"' EXIT
