@@ -31,6 +31,7 @@ trailercert_require(NLopt_FOUND "NLopt with its C++ interface (global optimizati
 
 # The SDP solver's large blocks (OpenBLAS through Debian's alternatives when libopenblas0 is
 # installed, the reference BLAS otherwise).
+set(BLA_SIZEOF_INTEGER 4)  # dense_lapack.cpp declares the Fortran interfaces with 32-bit int
 find_package(LAPACK QUIET)
 trailercert_require(LAPACK_FOUND "BLAS and LAPACK" liblapack-dev)
 if(NOT TARGET BLAS::BLAS)

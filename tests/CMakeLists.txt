@@ -5,7 +5,9 @@
 include(GoogleTest)
 
 function(trailercert_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  # ENVIRONMENT: variables the tests run with, e.g. OPENBLAS_NUM_THREADS=1 where results depend on
+  # OpenBLAS's rounding, which changes with its thread count.
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS;ENVIRONMENT" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   trailercert_use_build_flags(${name})
@@ -15,7 +17,11 @@ function(trailercert_add_test name)
   if("slow" IN_LIST T_LABELS)
     set(cost 100)
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" COST ${cost} DISCOVERY_TIMEOUT 60)
+  set(environment "")
+  if(T_ENVIRONMENT)
+    set(environment ENVIRONMENT "${T_ENVIRONMENT}")
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" COST ${cost} ${environment} DISCOVERY_TIMEOUT 60)
   if("fast" IN_LIST T_LABELS)
     set_property(GLOBAL APPEND PROPERTY TRAILERCERT_FAST_TEST_TARGETS ${name})
   endif()

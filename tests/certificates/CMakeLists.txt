@@ -15,7 +15,7 @@ target_compile_definitions(test_check PRIVATE
 # The checker is independent: its standalone binary links nothing of synthesis or verify, no
 # NLopt, no Ipopt, no CHOLMOD (shared libraries by ldd, our static ones by their symbols).
 add_test(NAME CheckerIndependence.LinksOnlyFormatModelsAndGmp
-  COMMAND sh -c "ldd \"$1\" | grep -E 'nlopt|ipopt|cholmod|suitesparse' && exit 1; nm -C \"$1\" | grep -E 'trailercert::(sdp|lmi|lq|ldi|sim|report)::|trailercert::certify\\(|trailercert::certificate_json' && exit 1; exit 0" sh $<TARGET_FILE:trailercert-check>)
+  COMMAND sh -c "[ -x \"$1\" ] || exit 1; ldd \"$1\" | grep -E 'nlopt|ipopt|cholmod|suitesparse' && exit 1; nm -C \"$1\" | grep -E 'trailercert::(sdp|lmi|lq|ldi|sim|report)::|trailercert::certify\\(|trailercert::certificate_json' && exit 1; exit 0" sh $<TARGET_FILE:trailercert-check>)
 set_tests_properties(CheckerIndependence.LinksOnlyFormatModelsAndGmp PROPERTIES LABELS "fast;cli")
 set_property(GLOBAL APPEND PROPERTY TRAILERCERT_FAST_TEST_TARGETS trailercert-check)  # see fast_tests
 

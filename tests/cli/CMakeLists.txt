@@ -13,6 +13,6 @@ target_compile_definitions(test_cli PRIVATE
 # trailercert-sdp is the solver alone: no Ipopt, MUMPS, NLopt, yaml-cpp or GMP on its link line and
 # none of the other modules' code in it (what the SDP benchmark's whole-process times rely on).
 add_test(NAME SdpExecutable.LinksOnlyTheSolver
-  COMMAND sh -c "ldd \"$1\" | grep -E 'ipopt|mumps|nlopt|yaml|gmp' && exit 1; nm -C \"$1\" | grep -E 'trailercert::(lmi|lq|ldi|sim|report|check|certificate|lattice|hybrid)::|trailercert::InputError' && exit 1; \"$1\" --help | grep -q Usage" sh $<TARGET_FILE:trailercert-sdp>)
+  COMMAND sh -c "[ -x \"$1\" ] || exit 1; ldd \"$1\" | grep -E 'ipopt|mumps|nlopt|yaml|gmp' && exit 1; nm -C \"$1\" | grep -E 'trailercert::(lmi|lq|ldi|sim|report|check|certificate|lattice|lattices|hybrid|certify)::|trailercert::certify\\(|trailercert::certificate_json|trailercert::InputError|trailercert::VehicleGeometry' && exit 1; \"$1\" --help | grep -q Usage" sh $<TARGET_FILE:trailercert-sdp>)
 set_tests_properties(SdpExecutable.LinksOnlyTheSolver PROPERTIES LABELS "fast;cli")
 set_property(GLOBAL APPEND PROPERTY TRAILERCERT_FAST_TEST_TARGETS trailercert-sdp)  # see fast_tests

@@ -176,10 +176,12 @@ fs::path write_file(const std::string& name, const std::string& text) {
 }
 }  // namespace
 
+namespace {
 // `trailercert sdp solve` and the standalone `trailercert-sdp` are one command: every SDP test
 // runs both.
 const std::string kSdpSolveCommands[] = {std::string(TRAILERCERT_CLI) + " sdp solve",
                                          std::string(TRAILERCERT_SDP_CLI)};
+}  // namespace
 
 TEST(Cli, SdpSolveJsonKeys) {
   for (const std::string& solve : kSdpSolveCommands) {

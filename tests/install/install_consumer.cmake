@@ -9,7 +9,7 @@ function(run)
   message(STATUS "${out}")
 endfunction()
 run(${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${prefix}")
-foreach(f bin/trailercert include/trailercert/models.hpp lib/cmake/trailercert/trailercertConfig.cmake
+foreach(f bin/trailercert bin/trailercert-check bin/trailercert-sdp include/trailercert/models.hpp lib/cmake/trailercert/trailercertConfig.cmake
           share/trailercert/vehicles/truck-dolly-trailer.yaml)
   if(NOT EXISTS "${prefix}/${f}")
     message(FATAL_ERROR "not installed: ${f}")
@@ -20,3 +20,5 @@ run(${CMAKE_COMMAND} -S "${CONSUMER_SOURCE}" -B "${WORK_DIR}/build" -G "${GENERA
 run(${CMAKE_COMMAND} --build "${WORK_DIR}/build")
 run("${WORK_DIR}/build/consumer")
 run("${prefix}/bin/trailercert" model info "${prefix}/share/trailercert/vehicles/truck-dolly-trailer.yaml" --json)
+run("${prefix}/bin/trailercert-sdp" --version)
+run("${prefix}/bin/trailercert-check" --version)

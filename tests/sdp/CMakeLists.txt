@@ -1,12 +1,15 @@
 trailercert_add_test(test_sdp
-  SOURCES test_sdpa_format.cpp test_solver.cpp
+  SOURCES test_sdpa_format.cpp test_solver.cpp test_dense_lapack.cpp
   LIBS trailercert::sdp
-  LABELS fast)
+  LABELS fast
+  ENVIRONMENT OPENBLAS_NUM_THREADS=1)
+target_include_directories(test_sdp PRIVATE ${PROJECT_SOURCE_DIR}/synthesis/sdp/src)  # dense_lapack.hpp
 # SDPLIB accuracy: every file in ${TRAILERCERT_SHARED_DIR}/data/sdplib (skipped when absent).
 trailercert_add_test(test_sdplib
   SOURCES test_sdplib.cpp
   LIBS trailercert::sdp
-  LABELS sdplib)
+  LABELS sdplib
+  ENVIRONMENT OPENBLAS_NUM_THREADS=1)
 target_compile_definitions(test_sdplib PRIVATE
   TRAILERCERT_SDPLIB_DIR="${TRAILERCERT_SHARED_DIR}/data/sdplib"
   TRAILERCERT_LMI_DIR="${TRAILERCERT_SHARED_DIR}/data/lmi")

@@ -81,6 +81,19 @@ Planted planted(unsigned seed, const std::vector<int>& psd_sizes, int lp_size, i
   return out;
 }
 
+// Blocks of order 64 and above take the BLAS/LAPACK route (src/dense_lapack.hpp), 63 Eigen's
+// dynamic one: both in one problem, with the planted optimum to meet.
+TEST(SdpSolver, LargeBlocksOnBothRoutesReachThePlantedOptimum) {
+  Planted t = planted(13, {70, 63}, 3, 8);
+  Result r = solve(t.problem);
+  ASSERT_EQ(r.info.status, Status::solved) << r.info.FullReport();
+  EXPECT_NEAR(r.info.primal_objective, t.optimum, 1e-7 * (1 + std::fabs(t.optimum)));
+  EXPECT_LE(worst(r.info), 1e-7);
+  EXPECT_LE((r.solution.x - t.x).lpNorm<Eigen::Infinity>(), 1e-5 * (1 + t.x.lpNorm<Eigen::Infinity>()));
+  EXPECT_GE(min_eigenvalue(r.solution.Y), -1e-12);
+  EXPECT_GE(min_eigenvalue(r.solution.Z), -1e-12);
+}
+
 // A new last variable repeats variable 1 (same Fᵢ, same cost): the Schur complement is singular.
 Problem with_duplicated_first_variable(const Problem& original) {
   Problem p = original;

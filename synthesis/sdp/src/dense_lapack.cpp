@@ -65,7 +65,7 @@ bool symmetric_eigen(ConstMatRef a, Eigen::VectorXd& values, Eigen::MatrixXd& ve
   double work_size = 0;
   dsyevd_(&jobz, &uplo, &n, vectors.data(), &n, values.data(), &work_size, &lwork, &iwork_size, &liwork, &info, 1,
           1);
-  if (info != 0) return false;
+  if (info != 0 || !(work_size >= 1) || work_size > double(Eigen::Index{1} << 30)) return false;
   lwork = static_cast<int>(work_size) + 1;
   liwork = iwork_size;
   std::vector<double> work(static_cast<std::size_t>(lwork));

@@ -658,7 +658,7 @@ void Solver::scaling() {
           product<N>(B, true, B, false, btb);
           Vec squares;
           ok = detail::symmetric_eigen(btb, squares, V);
-          b.lambda = squares.cwiseMax(0.0).cwiseSqrt();
+          if (ok) b.lambda = squares.cwiseMax(0.0).cwiseSqrt();
         } else {
           Eigen::SelfAdjointEigenSolver<M> es(B.transpose() * B);
           b.lambda = es.eigenvalues().cwiseMax(0.0).cwiseSqrt();

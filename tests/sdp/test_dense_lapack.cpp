@@ -1,0 +1,76 @@
+// The large blocks' BLAS and LAPACK kernels (src/dense_lapack.hpp) against Eigen, on shapes and
+// strides the solver passes them (Maps of whole matrices, non-square products, every transpose).
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "dense_lapack.hpp"
+
+namespace trailercert::sdp::detail {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+MatrixXd random_matrix(std::mt19937& rng, Eigen::Index rows, Eigen::Index cols) {
+  std::normal_distribution<double> normal;
+  MatrixXd m(rows, cols);
+  for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = normal(rng);
+  return m;
+}
+
+TEST(DenseLapack, MultiplyMatchesEigenForEveryTranspose) {
+  std::mt19937 rng(3);
+  const MatrixXd a = random_matrix(rng, 70, 65), b = random_matrix(rng, 70, 66), c = random_matrix(rng, 66, 65);
+  MatrixXd out(65, 66);
+  multiply(a, true, b, false, out);  // 65×70 · 70×66
+  EXPECT_LE((out - a.transpose() * b).lpNorm<Eigen::Infinity>(), 1e-12 * 70);
+  MatrixXd out2(70, 66);
+  multiply(a, false, c, true, out2);  // 70×65 · 65×66
+  EXPECT_LE((out2 - a * c.transpose()).lpNorm<Eigen::Infinity>(), 1e-12 * 70);
+  MatrixXd out3(70, 65);
+  multiply(b, false, c, false, out3);  // 70×66 · 66×65
+  EXPECT_LE((out3 - b * c).lpNorm<Eigen::Infinity>(), 1e-12 * 70);
+  MatrixXd out4(66, 70);
+  multiply(c, false, a, true, out4);  // 66×65 · 65×70
+  EXPECT_LE((out4 - c * a.transpose()).lpNorm<Eigen::Infinity>(), 1e-12 * 70);
+  MatrixXd out5(65, 65);
+  multiply(c, true, c.transpose(), true, out5);  // both transposed
+  EXPECT_LE((out5 - c.transpose() * c).lpNorm<Eigen::Infinity>(), 1e-12 * 70);
+  MatrixXd wrong(3, 3);
+  EXPECT_THROW(multiply(a, false, b, false, wrong), std::invalid_argument);
+}
+
+TEST(DenseLapack, CongruencesMatchEigenThroughMaps) {
+  std::mt19937 rng(5);
+  MatrixXd r = random_matrix(rng, 80, 80), x = random_matrix(rng, 80, 80), out(80, 80);
+  x = 0.5 * (x + x.transpose()).eval();
+  const Eigen::Map<const MatrixXd> rm(r.data(), 80, 80);
+  Eigen::Map<MatrixXd> om(out.data(), 80, 80);
+  congruence_transposed(rm, x, om);
+  EXPECT_LE((out - r.transpose() * x * r).lpNorm<Eigen::Infinity>(), 1e-11 * 80 * 80);
+  congruence(rm, x, om);
+  EXPECT_LE((out - r * x * r.transpose()).lpNorm<Eigen::Infinity>(), 1e-11 * 80 * 80);
+}
+
+TEST(DenseLapack, SymmetricEigenDecomposes) {
+  std::mt19937 rng(7);
+  for (Eigen::Index n : {0, 1, 64, 100}) {
+    MatrixXd g = random_matrix(rng, n, n);
+    const MatrixXd a = g * g.transpose();
+    VectorXd values;
+    MatrixXd vectors;
+    ASSERT_TRUE(symmetric_eigen(a, values, vectors)) << n;
+    ASSERT_EQ(values.size(), n);
+    if (n == 0) continue;
+    for (Eigen::Index i = 1; i < n; ++i) EXPECT_LE(values[i - 1], values[i]);  // ascending
+    const double scale = a.lpNorm<Eigen::Infinity>(), order = static_cast<double>(n);
+    EXPECT_LE((a * vectors - vectors * values.asDiagonal()).lpNorm<Eigen::Infinity>(), 1e-12 * order * scale);
+    EXPECT_LE((vectors.transpose() * vectors - MatrixXd::Identity(n, n)).lpNorm<Eigen::Infinity>(), 1e-12 * order);
+    const VectorXd eigen_values = Eigen::SelfAdjointEigenSolver<MatrixXd>(a, Eigen::EigenvaluesOnly).eigenvalues();
+    EXPECT_LE((values - eigen_values).lpNorm<Eigen::Infinity>(), 1e-12 * order * scale);
+  }
+}
+
+}  // namespace
+}  // namespace trailercert::sdp::detail
