@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite, as CI runs it: set up, build Release with warnings as errors and run
-# every test; then build with AddressSanitizer + UndefinedBehaviorSanitizer and run the fast tests;
-# then fuzz the certificate checker with libFuzzer (clang) for a bounded time.
+# every test (GCC); then build with AddressSanitizer + UndefinedBehaviorSanitizer (clang) and run
+# the fast tests; then fuzz the certificate checker with libFuzzer (clang) for a bounded time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/bootstrap-debian.sh
@@ -16,11 +16,13 @@ cmake -S . -B build $(generator build) -DCMAKE_BUILD_TYPE=Release -DTRAILERCERT_
 cmake --build build -j "$jobs"
 ctest --test-dir build -j "$jobs" --output-on-failure --timeout 1200
 
-echo "== ASan + UBSan build, fast tests"
+echo "== ASan + UBSan build (clang), fast tests"
 # Only the target fast_tests (what `ctest -L fast` runs), not the slow, sdplib and benchmark
 # executables.  -g1: line tables are all ASan and UBSan need for file:line in their reports;
-# full -g makes the objects twice as large and the build slower.
-cmake -S . -B build-sanitize $(generator build-sanitize) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-g1 \
+# full -g makes the objects twice as large and the build slower.  clang, not GCC: it builds this
+# tree in half GCC's time (GCC's front end spends minutes in the fixed-size Eigen kernels of
+# synthesis/sdp/src/solver.cpp), and a second compiler's warnings, as errors, come with it.
+CXX=clang++ cmake -S . -B build-sanitize $(generator build-sanitize) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-g1 \
   -DTRAILERCERT_SANITIZE=ON -DTRAILERCERT_WERROR=ON
 cmake --build build-sanitize -j "$jobs" --target fast_tests
 # A fast test whose executable fast_tests missed would silently vanish from `ctest -L fast`:

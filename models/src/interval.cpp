@@ -6,7 +6,6 @@
 namespace trailercert {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kLibmUlps = 4;
 
 using interval_detail::down;

@@ -157,13 +157,14 @@ void r_x_rt(const RM& R, const XM& X, OM&& out) {
   out.noalias() = R * X * R.transpose();
 }
 // op(A) op(B) into out, likewise.
-template <int N, class AM, class BM, class OM>
-void product(const AM& A, bool ta, const BM& B, bool tb, OM&& out) {
+// The transposes are template parameters so that each call compiles one Eigen product, not four.
+template <int N, bool TA, bool TB, class AM, class BM, class OM>
+void product(const AM& A, const BM& B, OM&& out) {
   if constexpr (N == Eigen::Dynamic)
-    if (A.rows() >= detail::kLapackOrder) return detail::multiply(A, ta, B, tb, out);
-  if (ta && tb) out.noalias() = A.transpose() * B.transpose();
-  else if (ta) out.noalias() = A.transpose() * B;
-  else if (tb) out.noalias() = A * B.transpose();
+    if (A.rows() >= detail::kLapackOrder) return detail::multiply(A, TA, B, TB, out);
+  if constexpr (TA && TB) out.noalias() = A.transpose() * B.transpose();
+  else if constexpr (TA) out.noalias() = A.transpose() * B;
+  else if constexpr (TB) out.noalias() = A * B.transpose();
   else out.noalias() = A * B;
 }
 
@@ -218,6 +219,61 @@ void one_sided_jacobi_svd(Fixed<N>& B, Fixed<N>& V, Eigen::Matrix<double, N, 1>&
   sigma = B.colwise().norm().transpose();
 }
 
+// The lower Cholesky factor L of a small symmetric A (its lower triangle is read): false unless
+// every pivot is positive, the test Eigen::LLT applies.  Written out because Eigen::LLT, compiled
+// for eight fixed sizes, was a large share of this file's compile time under GCC.
+template <int N, class AM>
+bool small_cholesky(const AM& A, Fixed<N>& L) {
+  L.setZero();
+  for (int j = 0; j < N; ++j) {
+    double pivot = A(j, j);
+    for (int k = 0; k < j; ++k) pivot -= L(j, k) * L(j, k);
+    if (!(pivot > 0)) return false;
+    const double ljj = std::sqrt(pivot);
+    L(j, j) = ljj;
+    for (int i = j + 1; i < N; ++i) {
+      double s = A(i, j);
+      for (int k = 0; k < j; ++k) s -= L(i, k) * L(j, k);
+      L(i, j) = s / ljj;
+    }
+  }
+  return true;
+}
+
+// The smallest eigenvalue of a small symmetric A by cyclic Jacobi rotations, eigenvalues only
+// (accurate to a few ulps of ‖A‖, as the QR algorithm; plain loops, cheap to compile for each size).
+template <int N>
+double jacobi_min_eigenvalue(Fixed<N> A) {
+  for (int sweep = 0; sweep < 50; ++sweep) {
+    bool rotated = false;
+    for (int p = 0; p < N - 1; ++p)
+      for (int q = p + 1; q < N; ++q) {
+        // Skip a pair whose off-diagonal entry no longer changes either diagonal entry in
+        // floating point (the Numerical Recipes test): the sweeps stop once every pair is skipped.
+        const double apq = A(p, q), g = 100.0 * std::fabs(apq);
+        const double app = std::fabs(A(p, p)), aqq = std::fabs(A(q, q));
+        if (apq == 0.0 || (app + g == app && aqq + g == aqq)) continue;
+        rotated = true;
+        const double theta = (A(q, q) - A(p, p)) / (2.0 * apq);
+        const double t = (theta >= 0 ? 1.0 : -1.0) / (std::fabs(theta) + std::sqrt(theta * theta + 1.0));
+        const double c = 1.0 / std::sqrt(t * t + 1.0), s = t * c;
+        for (int k = 0; k < N; ++k) {  // A J
+          const double akp = A(k, p), akq = A(k, q);
+          A(k, p) = c * akp - s * akq;
+          A(k, q) = s * akp + c * akq;
+        }
+        for (int k = 0; k < N; ++k) {  // Jᵀ (A J)
+          const double apk = A(p, k), aqk = A(q, k);
+          A(p, k) = c * apk - s * aqk;
+          A(q, k) = s * apk + c * aqk;
+        }
+        A(p, q) = A(q, p) = 0.0;
+      }
+    if (!rotated) break;
+  }
+  return A.diagonal().minCoeff();
+}
+
 // Largest α with L Lᵀ + α Δ ⪰ 0, from the eigenvalues of L⁻¹ Δ L⁻ᵀ (∞ when Δ ⪰ 0).  The
 // Cholesky factor of the iterate itself is used, not the scaled point, so that the step is exact
 // even when the scaling matrix is ill-conditioned.
@@ -234,8 +290,12 @@ double max_step_psd(const Mat& L, const Mat& delta) {
       const double a = work(0, 0), b = 0.5 * (work(1, 0) + work(0, 1)), d = work(1, 1);
       return 0.5 * (a + d) - std::sqrt(0.25 * (a - d) * (a - d) + b * b);
     } else {
-      Eigen::SelfAdjointEigenSolver<M> es(work, Eigen::EigenvaluesOnly);
-      return es.eigenvalues()[0];
+      if constexpr (N == Eigen::Dynamic) {
+        Eigen::SelfAdjointEigenSolver<M> es(work, Eigen::EigenvaluesOnly);
+        return es.eigenvalues()[0];
+      } else {
+        return jacobi_min_eigenvalue<N>(0.5 * (work + work.transpose()));
+      }
     }
   });
   return lmin < 0 ? -1.0 / lmin : std::numeric_limits<double>::infinity();
@@ -294,9 +354,13 @@ double psd_step(const Mat& M, const Mat& L, const Mat& delta, double cap) {
   }
   const bool inside = with_size(n, [&](auto size) {
     constexpr int N = decltype(size)::value;
-    using T = std::conditional_t<N == Eigen::Dynamic, Mat, Fixed<N>>;
-    Eigen::LLT<T> llt(T(view<N>(M) + cap * view<N>(delta)));
-    return llt.info() == Eigen::Success;
+    if constexpr (N == Eigen::Dynamic) {
+      Eigen::LLT<Mat> llt(Mat(M + cap * delta));
+      return llt.info() == Eigen::Success;
+    } else {
+      Fixed<N> factor;
+      return small_cholesky<N>(Fixed<N>(view<N>(M) + cap * view<N>(delta)), factor);
+    }
   });
   return inside ? cap : std::min(cap, max_step_psd(L, delta));
 }
@@ -636,7 +700,7 @@ void Solver::scaling() {
       constexpr int N = decltype(size)::value;
       using M = std::conditional_t<N == Eigen::Dynamic, Mat, Fixed<N>>;
       M B = square<M>(b.n);
-      product<N>(view<N>(b.Lz), true, view<N>(b.Ly), false, B);
+      product<N, true, false>(view<N>(b.Lz), view<N>(b.Ly), B);
       M V;
       if constexpr (N == 1) {  // both factors are positive scalars
         b.lambda[0] = B(0, 0);
@@ -655,7 +719,7 @@ void Solver::scaling() {
         bool ok = true;
         if (b.n >= detail::kLapackOrder) {
           M btb(b.n, b.n);
-          product<N>(B, true, B, false, btb);
+          product<N, true, false>(B, B, btb);
           Vec squares;
           ok = detail::symmetric_eigen(btb, squares, V);
           if (ok) b.lambda = squares.cwiseMax(0.0).cwiseSqrt();
@@ -675,10 +739,10 @@ void Solver::scaling() {
         V = svd.matrixV();
       }
       auto R = view<N>(b.R);
-      product<N>(view<N>(b.Ly), false, V, false, R);
+      product<N, false, false>(view<N>(b.Ly), V, R);
       for (int j = 0; j < b.n; ++j) R.col(j) /= std::sqrt(b.lambda[j]);
       view<N>(b.Rt) = R.transpose();
-      product<N>(R, false, R, true, view<N>(b.W));
+      product<N, false, true>(R, R, view<N>(b.W));
       b.rdt.resize(b.n, b.n);
       rt_x_r<N>(R, view<N>(b.rd), view<N>(b.rdt));  // Rᵀ rd R, for both directions
     });
@@ -1003,12 +1067,19 @@ bool Solver::take_step(double alpha) {
     b.G.resize(b.n, b.n);
     const bool ok = with_size(b.n, [&](auto size) {
       constexpr int N = decltype(size)::value;
-      using M = std::conditional_t<N == Eigen::Dynamic, Mat, Fixed<N>>;
-      Eigen::LLT<M> ly(view<N>(b.Yp)), lz(view<N>(b.Zp));
-      if (ly.info() != Eigen::Success || lz.info() != Eigen::Success) return false;
-      view<N>(b.work) = ly.matrixL();
-      view<N>(b.G) = lz.matrixL();
-      return true;
+      if constexpr (N == Eigen::Dynamic) {
+        Eigen::LLT<Mat> ly(b.Yp), lz(b.Zp);
+        if (ly.info() != Eigen::Success || lz.info() != Eigen::Success) return false;
+        b.work = ly.matrixL();
+        b.G = lz.matrixL();
+        return true;
+      } else {
+        Fixed<N> ly, lz;
+        if (!small_cholesky<N>(view<N>(b.Yp), ly) || !small_cholesky<N>(view<N>(b.Zp), lz)) return false;
+        view<N>(b.work) = ly;
+        view<N>(b.G) = lz;
+        return true;
+      }
     });
     if (!ok) return false;
   }
@@ -1255,7 +1326,7 @@ Result Solver::run() {
       with_size(b.n, [&](auto size) {
         constexpr int N = decltype(size)::value;
         auto corr = view<N>(b.corr);
-        product<N>(view<N>(b.dYt), false, view<N>(b.dZt), false, corr);
+        product<N, false, false>(view<N>(b.dYt), view<N>(b.dZt), corr);
         if constexpr (N == Eigen::Dynamic) corr = (0.5 * (corr + corr.transpose())).eval();
         else corr = 0.5 * (corr + corr.transpose()).eval();
       });
