@@ -12,7 +12,11 @@ jobs=$(nproc 2>/dev/null || echo 2)
 generator() { [ -f "$1/CMakeCache.txt" ] || echo "-GNinja"; }
 
 echo "== Release build, all tests"
-cmake -S . -B build $(generator build) -DCMAKE_BUILD_TYPE=Release -DTRAILERCERT_WERROR=ON
+# A unity build (CMake batches a target's sources into one translation unit): the Eigen, CLI11
+# and nlohmann-json templates every file instantiates are compiled once per batch, not once per
+# file, which takes a third off the build.  The sanitizer build below compiles file by file, so a
+# source that only builds thanks to its batch neighbours' includes still fails CI.
+cmake -S . -B build $(generator build) -DCMAKE_BUILD_TYPE=Release -DTRAILERCERT_WERROR=ON -DCMAKE_UNITY_BUILD=ON
 cmake --build build -j "$jobs"
 ctest --test-dir build -j "$jobs" --output-on-failure --timeout 1200
 
