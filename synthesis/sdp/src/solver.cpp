@@ -16,6 +16,7 @@
 
 #include "dense_lapack.hpp"
 #include "schur.hpp"
+#include "small_dense.hpp"
 #include "trailercert/sdp.hpp"
 
 namespace trailercert::sdp {
@@ -219,61 +220,6 @@ void one_sided_jacobi_svd(Fixed<N>& B, Fixed<N>& V, Eigen::Matrix<double, N, 1>&
   sigma = B.colwise().norm().transpose();
 }
 
-// The lower Cholesky factor L of a small symmetric A (its lower triangle is read): false unless
-// every pivot is positive, the test Eigen::LLT applies.  Written out because Eigen::LLT, compiled
-// for eight fixed sizes, was a large share of this file's compile time under GCC.
-template <int N, class AM>
-bool small_cholesky(const AM& A, Fixed<N>& L) {
-  L.setZero();
-  for (int j = 0; j < N; ++j) {
-    double pivot = A(j, j);
-    for (int k = 0; k < j; ++k) pivot -= L(j, k) * L(j, k);
-    if (!(pivot > 0)) return false;
-    const double ljj = std::sqrt(pivot);
-    L(j, j) = ljj;
-    for (int i = j + 1; i < N; ++i) {
-      double s = A(i, j);
-      for (int k = 0; k < j; ++k) s -= L(i, k) * L(j, k);
-      L(i, j) = s / ljj;
-    }
-  }
-  return true;
-}
-
-// The smallest eigenvalue of a small symmetric A by cyclic Jacobi rotations, eigenvalues only
-// (accurate to a few ulps of ‖A‖, as the QR algorithm; plain loops, cheap to compile for each size).
-template <int N>
-double jacobi_min_eigenvalue(Fixed<N> A) {
-  for (int sweep = 0; sweep < 50; ++sweep) {
-    bool rotated = false;
-    for (int p = 0; p < N - 1; ++p)
-      for (int q = p + 1; q < N; ++q) {
-        // Skip a pair whose off-diagonal entry no longer changes either diagonal entry in
-        // floating point (the Numerical Recipes test): the sweeps stop once every pair is skipped.
-        const double apq = A(p, q), g = 100.0 * std::fabs(apq);
-        const double app = std::fabs(A(p, p)), aqq = std::fabs(A(q, q));
-        if (apq == 0.0 || (app + g == app && aqq + g == aqq)) continue;
-        rotated = true;
-        const double theta = (A(q, q) - A(p, p)) / (2.0 * apq);
-        const double t = (theta >= 0 ? 1.0 : -1.0) / (std::fabs(theta) + std::sqrt(theta * theta + 1.0));
-        const double c = 1.0 / std::sqrt(t * t + 1.0), s = t * c;
-        for (int k = 0; k < N; ++k) {  // A J
-          const double akp = A(k, p), akq = A(k, q);
-          A(k, p) = c * akp - s * akq;
-          A(k, q) = s * akp + c * akq;
-        }
-        for (int k = 0; k < N; ++k) {  // Jᵀ (A J)
-          const double apk = A(p, k), aqk = A(q, k);
-          A(p, k) = c * apk - s * aqk;
-          A(q, k) = s * apk + c * aqk;
-        }
-        A(p, q) = A(q, p) = 0.0;
-      }
-    if (!rotated) break;
-  }
-  return A.diagonal().minCoeff();
-}
-
 // Largest α with L Lᵀ + α Δ ⪰ 0, from the eigenvalues of L⁻¹ Δ L⁻ᵀ (∞ when Δ ⪰ 0).  The
 // Cholesky factor of the iterate itself is used, not the scaled point, so that the step is exact
 // even when the scaling matrix is ill-conditioned.
@@ -294,7 +240,7 @@ double max_step_psd(const Mat& L, const Mat& delta) {
         Eigen::SelfAdjointEigenSolver<M> es(work, Eigen::EigenvaluesOnly);
         return es.eigenvalues()[0];
       } else {
-        return jacobi_min_eigenvalue<N>(0.5 * (work + work.transpose()));
+        return detail::jacobi_min_eigenvalue<N>(0.5 * (work + work.transpose()));
       }
     }
   });
@@ -359,7 +305,7 @@ double psd_step(const Mat& M, const Mat& L, const Mat& delta, double cap) {
       return llt.info() == Eigen::Success;
     } else {
       Fixed<N> factor;
-      return small_cholesky<N>(Fixed<N>(view<N>(M) + cap * view<N>(delta)), factor);
+      return detail::small_cholesky<N>(Fixed<N>(view<N>(M) + cap * view<N>(delta)), factor);
     }
   });
   return inside ? cap : std::min(cap, max_step_psd(L, delta));
@@ -1068,6 +1014,8 @@ bool Solver::take_step(double alpha) {
     const bool ok = with_size(b.n, [&](auto size) {
       constexpr int N = decltype(size)::value;
       if constexpr (N == Eigen::Dynamic) {
+        // allFinite: Eigen::LLT lets a NaN pivot through; the small blocks' Cholesky does not.
+        if (!b.Yp.allFinite() || !b.Zp.allFinite()) return false;
         Eigen::LLT<Mat> ly(b.Yp), lz(b.Zp);
         if (ly.info() != Eigen::Success || lz.info() != Eigen::Success) return false;
         b.work = ly.matrixL();
@@ -1075,7 +1023,7 @@ bool Solver::take_step(double alpha) {
         return true;
       } else {
         Fixed<N> ly, lz;
-        if (!small_cholesky<N>(view<N>(b.Yp), ly) || !small_cholesky<N>(view<N>(b.Zp), lz)) return false;
+        if (!detail::small_cholesky<N>(view<N>(b.Yp), ly) || !detail::small_cholesky<N>(view<N>(b.Zp), lz)) return false;
         view<N>(b.work) = ly;
         view<N>(b.G) = lz;
         return true;

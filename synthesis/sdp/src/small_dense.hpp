@@ -1,0 +1,66 @@
+// Kernels of the small fixed-size PSD blocks (n ≤ 8) that Eigen has too, written out: compiled
+// for eight sizes, Eigen::LLT and Eigen::SelfAdjointEigenSolver were most of the time GCC took to
+// compile solver.cpp (its front end, in their instantiations).  These are plain loops.
+#pragma once
+
+#include <Eigen/Dense>
+#include <cmath>
+
+namespace trailercert::sdp::detail {
+
+// The lower Cholesky factor L (upper triangle zero) of a small symmetric A, its lower triangle
+// read: false unless every pivot is positive, so a NaN fails (Eigen::LLT tests pivot <= 0 and
+// lets a NaN through).
+template <int N, class AM>
+bool small_cholesky(const AM& A, Eigen::Matrix<double, N, N>& L) {
+  L.setZero();
+  for (int j = 0; j < N; ++j) {
+    double pivot = A(j, j);
+    for (int k = 0; k < j; ++k) pivot -= L(j, k) * L(j, k);
+    if (!(pivot > 0)) return false;
+    const double ljj = std::sqrt(pivot);
+    L(j, j) = ljj;
+    for (int i = j + 1; i < N; ++i) {
+      double s = A(i, j);
+      for (int k = 0; k < j; ++k) s -= L(i, k) * L(j, k);
+      L(i, j) = s / ljj;
+    }
+  }
+  return true;
+}
+
+// The smallest eigenvalue of a small symmetric A by cyclic Jacobi rotations, eigenvalues only
+// (accurate to a few ulps of ‖A‖, as the QR algorithm; plain loops, cheap to compile for each size).
+template <int N>
+double jacobi_min_eigenvalue(Eigen::Matrix<double, N, N> A) {
+  for (int sweep = 0; sweep < 50; ++sweep) {
+    bool rotated = false;
+    for (int p = 0; p < N - 1; ++p)
+      for (int q = p + 1; q < N; ++q) {
+        // Skip a pair whose off-diagonal entry no longer changes either diagonal entry in
+        // floating point (the Numerical Recipes test): the sweeps stop once every pair is skipped.
+        const double apq = A(p, q), g = 100.0 * std::fabs(apq);
+        const double app = std::fabs(A(p, p)), aqq = std::fabs(A(q, q));
+        if (apq == 0.0 || (app + g == app && aqq + g == aqq)) continue;
+        rotated = true;
+        const double theta = (A(q, q) - A(p, p)) / (2.0 * apq);
+        const double t = (theta >= 0 ? 1.0 : -1.0) / (std::fabs(theta) + std::sqrt(theta * theta + 1.0));
+        const double c = 1.0 / std::sqrt(t * t + 1.0), s = t * c;
+        for (int k = 0; k < N; ++k) {  // A J
+          const double akp = A(k, p), akq = A(k, q);
+          A(k, p) = c * akp - s * akq;
+          A(k, q) = s * akp + c * akq;
+        }
+        for (int k = 0; k < N; ++k) {  // Jᵀ (A J)
+          const double apk = A(p, k), aqk = A(q, k);
+          A(p, k) = c * apk - s * aqk;
+          A(q, k) = s * apk + c * aqk;
+        }
+        A(p, q) = A(q, p) = 0.0;
+      }
+    if (!rotated) break;
+  }
+  return A.diagonal().template minCoeff<Eigen::PropagateNaN>();
+}
+
+}  // namespace trailercert::sdp::detail
