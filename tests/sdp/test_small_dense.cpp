@@ -24,7 +24,7 @@ Fixed<N> random_fixed(std::mt19937& rng, double spread) {
 
 template <int N>
 void check_size(std::mt19937& rng) {
-  SCOPED_TRACE(testing::Message() << "N = " << N);
+  SCOPED_TRACE(::testing::Message() << "N = " << N);
   for (int trial = 0; trial < 500; ++trial) {
     const Fixed<N> b = random_fixed<N>(rng, trial % 2 == 0 ? 0.0 : 2.0);
     // Indefinite symmetric: λmin to a few ulps of ‖A‖; Cholesky must fail as Eigen's does.
