@@ -4,7 +4,3 @@ trailercert_add_module(lattices
   SOURCES src/ocp.cpp src/spec.cpp src/build.cpp src/io.cpp src/plan.cpp
   PUBLIC_LIBS trailercert::models trailercert::certificate_format Eigen3::Eigen
   PRIVATE_LIBS PkgConfig::IPOPT yaml-cpp nlohmann_json::nlohmann_json)
-# Compiled on its own in unity builds (CI's Release build): PlannerData, declared in the public
-# header, holds types of this file's anonymous namespace, which GCC rejects (-Wsubobject-linkage)
-# once the file is #included into a unity source.
-set_source_files_properties(src/plan.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -14,14 +14,33 @@
 #include "lattice_internal.hpp"
 
 namespace trailercert::lattice {
-namespace {
-
-constexpr float kUnreached = std::numeric_limits<float>::infinity();
+// The types PlannerData holds (it is declared in the public header, so it has external linkage)
+// live in a named namespace: a member of an anonymous-namespace type would give PlannerData
+// internal linkage in part, which GCC rejects once this file shares a unity source.
+namespace plan_detail {
 
 struct Rect {
   Polygon corners;
   double xmin, ymin, xmax, ymax;
 };
+
+// One heading per orbit of the symmetry group, and for every heading a symmetry that maps it
+// onto its representative: the table is computed for representatives only.
+struct HeadingClasses {
+  std::vector<int> representative;   // per heading
+  std::vector<Symmetry> to_rep;      // per heading: to_rep[k].heading(k) == representative[k]
+  std::vector<std::vector<int>> heading_map;  // [k][h] = to_rep[k].heading(h), precomputed
+  std::vector<std::vector<int>> state_map;    // [k][v] = to_rep[k].state(v)
+};
+
+}  // namespace plan_detail
+
+namespace {
+
+using plan_detail::HeadingClasses;
+using plan_detail::Rect;
+
+constexpr float kUnreached = std::numeric_limits<float>::infinity();
 
 std::vector<double> sample_inflation(const Lattice& lattice, const Primitive& p) {
   std::vector<double> inflate(lattice.spec.bodies.size(), 0.0);
@@ -55,15 +74,6 @@ Rect make_rect(const std::array<std::array<double, 2>, 4>& c, double dx, double 
   return r;
 }
 
-// One heading per orbit of the symmetry group, and for every heading a symmetry that maps it
-// onto its representative: the table is computed for representatives only.
-struct HeadingClasses {
-  std::vector<int> representative;   // per heading
-  std::vector<Symmetry> to_rep;      // per heading: to_rep[k].heading(k) == representative[k]
-  std::vector<std::vector<int>> heading_map;  // [k][h] = to_rep[k].heading(h), precomputed
-  std::vector<std::vector<int>> state_map;    // [k][v] = to_rep[k].state(v)
-};
-
 HeadingClasses heading_classes(const LatticeSpec& spec) {
   HeadingClasses c;
   const int H = static_cast<int>(spec.headings.size());
@@ -92,9 +102,9 @@ HeadingClasses heading_classes(const LatticeSpec& spec) {
 }  // namespace
 
 struct PlannerData {
-  HeadingClasses classes;
+  plan_detail::HeadingClasses classes;
   std::vector<std::vector<int>> starts;               // by heading * V + state
-  std::vector<std::vector<std::vector<Rect>>> rects;  // [primitive][sample][body] at the origin
+  std::vector<std::vector<std::vector<plan_detail::Rect>>> rects;  // [primitive][sample][body] at the origin
   std::vector<std::array<double, 4>> swept_box;       // [primitive]: box around all its bodies
 };
 

@@ -26,14 +26,22 @@ inline std::string slurp(const std::filesystem::path& p) {
   return s.str();
 }
 
-// A folder of this test process (named after `prefix` and the pid).
+// A folder of this test process (named after `prefix` and the pid), removed with everything in
+// it when the process exits normally.
 inline std::filesystem::path scratch(const std::string& prefix = "trailercert-cli-") {
-  static const std::filesystem::path dir = [&prefix] {
+  struct Folder {
+    std::filesystem::path path;
+    ~Folder() {
+      std::error_code ignored;  // a folder that cannot be removed must not fail the test run
+      std::filesystem::remove_all(path, ignored);
+    }
+  };
+  static const Folder folder{[&prefix] {
     std::filesystem::path d = std::filesystem::temp_directory_path() / (prefix + std::to_string(::getpid()));
     std::filesystem::create_directories(d);
     return d;
-  }();
-  return dir;
+  }()};
+  return folder.path;
 }
 
 // Runs `program args` with stdin from /dev/null.

@@ -1,8 +1,10 @@
-// The small blocks' own kernels (src/small_dense.hpp) against Eigen's LLT and
-// SelfAdjointEigenSolver, for every fixed size the solver instantiates them at (3..8).
+// The small blocks' own kernels (src/small_dense.hpp) against Eigen's LLT, SelfAdjointEigenSolver
+// and JacobiSVD, for every fixed size the solver instantiates them at.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <random>
 
@@ -52,6 +54,56 @@ TEST(SmallDense, MatchEigenForEverySizeTheSolverUses) {
   check_size<6>(rng);
   check_size<7>(rng);
   check_size<8>(rng);
+}
+
+// The SVD's contract: B V = U Σ with V orthogonal and the columns of U Σ orthogonal, the singular
+// values Eigen's; and, for B = C D with C well conditioned and D a diagonal spread over many
+// decades (the NT scaling near the boundary), the small ones to relative accuracy: the product
+// of the singular values is |det C| · Π dᵢ to a few ulps although σmin/σmax is far below ε.
+template <int N>
+void check_svd(std::mt19937& rng) {
+  SCOPED_TRACE(::testing::Message() << "N = " << N);
+  using Vector = Eigen::Matrix<double, N, 1>;
+  for (int trial = 0; trial < 300; ++trial) {
+    const Fixed<N> b = random_fixed<N>(rng, trial % 2 == 0 ? 0.0 : 1.0);
+    Fixed<N> us = b, v;
+    Vector sigma;
+    one_sided_jacobi_svd<N>(us, v, sigma);
+    ASSERT_LE((v.transpose() * v - Fixed<N>::Identity()).norm(), 1e-14 * N);
+    ASSERT_LE((b * v - us).norm(), 1e-14 * N * b.norm());
+    const Fixed<N> gram = us.transpose() * us;
+    ASSERT_LE(Fixed<N>(gram - Fixed<N>(gram.diagonal().asDiagonal())).norm(), 1e-14 * N * b.squaredNorm());
+    Vector sorted = sigma;
+    std::sort(sorted.data(), sorted.data() + N, std::greater<double>());
+    // Dynamic size: GCC 12 warns (maybe-uninitialized) inside the fixed-size 2×2 JacobiSVD.
+    const Eigen::JacobiSVD<Eigen::MatrixXd> reference{Eigen::MatrixXd(b)};
+    ASSERT_LE((sorted - reference.singularValues()).norm(), 1e-14 * N * b.norm());
+
+    Fixed<N> c = random_fixed<N>(rng, 0.0) + 2.0 * std::sqrt(double(N)) * Fixed<N>::Identity();
+    Vector d;
+    for (int i = 0; i < N; ++i) d[i] = std::pow(10.0, -16.0 * i / std::max(1, N - 1));  // 1 .. 1e-16
+    Fixed<N> graded = c * d.asDiagonal(), ignored;
+    one_sided_jacobi_svd<N>(graded, ignored, sigma);
+    double log_product = 0, log_expected = std::log(std::fabs(c.determinant()));
+    for (int i = 0; i < N; ++i) log_product += std::log(sigma[i]), log_expected += std::log(d[i]);
+    ASSERT_NEAR(log_product, log_expected, 1e-12 * N);
+  }
+}
+
+TEST(SmallDense, SvdMatchesEigenAndKeepsSmallSingularValues) {
+  std::mt19937 rng(12);
+  check_svd<2>(rng);
+  check_svd<3>(rng);
+  check_svd<4>(rng);
+  check_svd<5>(rng);
+  check_svd<6>(rng);
+  check_svd<7>(rng);
+  check_svd<8>(rng);
+  Fixed<3> zero = Fixed<3>::Zero(), v;  // a zero matrix: no rotation, V = I, Σ = 0
+  Eigen::Matrix<double, 3, 1> sigma;
+  one_sided_jacobi_svd<3>(zero, v, sigma);
+  EXPECT_EQ(v, Fixed<3>::Identity());
+  EXPECT_EQ(sigma.norm(), 0.0);
 }
 
 TEST(SmallDense, CholeskyReadsTheLowerTriangleOnly) {

@@ -1,6 +1,8 @@
 // Kernels of the small fixed-size PSD blocks (n ≤ 8) that Eigen has too, written out: compiled
 // for eight sizes, Eigen::LLT and Eigen::SelfAdjointEigenSolver were most of the time GCC took to
 // compile solver.cpp (its front end, in their instantiations).  These are plain loops.
+// The NT scaling's SVD is here for a second reason: Eigen's two-sided JacobiSVD costs several
+// times more on these sizes and loses the small singular values' relative accuracy.
 #pragma once
 
 #include <Eigen/Dense>
@@ -61,6 +63,39 @@ double jacobi_min_eigenvalue(Eigen::Matrix<double, N, N> A) {
     if (!rotated) break;
   }
   return A.diagonal().template minCoeff<Eigen::PropagateNaN>();
+}
+
+// One-sided (Hestenes) Jacobi SVD of a small fixed-size B: on return B holds B V = U Σ, V the
+// right singular vectors and sigma the singular values (unsorted).  Rotations act on columns
+// only, which keeps the small singular values to high relative accuracy (Demmel–Veselić) at a
+// fraction of the two-sided JacobiSVD's cost for 2×2..8×8 — the NT scaling of every small block.
+template <int N>
+void one_sided_jacobi_svd(Eigen::Matrix<double, N, N>& B, Eigen::Matrix<double, N, N>& V,
+                          Eigen::Matrix<double, N, 1>& sigma) {
+  V.setIdentity();
+  for (int sweep = 0; sweep < 40; ++sweep) {
+    bool rotated = false;
+    for (int p = 0; p < N - 1; ++p)
+      for (int q = p + 1; q < N; ++q) {
+        const double alpha = B.col(p).squaredNorm(), beta = B.col(q).squaredNorm();
+        const double gamma = B.col(p).dot(B.col(q));
+        if (!(std::fabs(gamma) > 1e-15 * std::sqrt(alpha * beta))) continue;
+        rotated = true;
+        const double zeta = (beta - alpha) / (2.0 * gamma);
+        const double t = (zeta >= 0 ? 1.0 : -1.0) / (std::fabs(zeta) + std::sqrt(1.0 + zeta * zeta));
+        const double c = 1.0 / std::sqrt(1.0 + t * t), s = c * t;
+        for (int i = 0; i < N; ++i) {
+          const double bp = B(i, p), bq = B(i, q);
+          B(i, p) = c * bp - s * bq;
+          B(i, q) = s * bp + c * bq;
+          const double vp = V(i, p), vq = V(i, q);
+          V(i, p) = c * vp - s * vq;
+          V(i, q) = s * vp + c * vq;
+        }
+      }
+    if (!rotated) break;
+  }
+  sigma = B.colwise().norm().transpose();
 }
 
 }  // namespace trailercert::sdp::detail

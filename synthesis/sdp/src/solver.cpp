@@ -143,19 +143,32 @@ M square(Eigen::Index n) {
   else return M();
 }
 
+// A B as an Eigen expression.  Fixed sizes use lazyProduct, the coefficient-wise product: Eigen's
+// default for a fixed-size product switches to its blocked GEMM kernel (packing included) once
+// rows + cols + depth reaches 20, i.e. from 7×7 on, which costs more than the arithmetic of a
+// 7×7 or 8×8 product (10 % of all instructions of the 64-block 8×8 benchmark).
+template <int N, class AM, class BM>
+auto small_product(const AM& A, const BM& B) {
+  if constexpr (N == Eigen::Dynamic) return A * B;
+  else return A.lazyProduct(B);
+}
 // Rᵀ X R and R X Rᵀ into out: Eigen's products (fixed-size for small blocks), BLAS for large ones
 // (dense_lapack.hpp).
 template <int N, class RM, class XM, class OM>
 void rt_x_r(const RM& R, const XM& X, OM&& out) {
   if constexpr (N == Eigen::Dynamic)
     if (R.rows() >= detail::kLapackOrder) return detail::congruence_transposed(R, X, out);
-  out.noalias() = R.transpose() * X * R;
+  using M = std::conditional_t<N == Eigen::Dynamic, Mat, Fixed<N>>;
+  M rtx = small_product<N>(R.transpose(), X);  // (Rᵀ X) R: Eigen's own order, and so its rounding
+  out.noalias() = small_product<N>(rtx, R);
 }
 template <int N, class RM, class XM, class OM>
 void r_x_rt(const RM& R, const XM& X, OM&& out) {
   if constexpr (N == Eigen::Dynamic)
     if (R.rows() >= detail::kLapackOrder) return detail::congruence(R, X, out);
-  out.noalias() = R * X * R.transpose();
+  using M = std::conditional_t<N == Eigen::Dynamic, Mat, Fixed<N>>;
+  M rx = small_product<N>(R, X);
+  out.noalias() = small_product<N>(rx, R.transpose());
 }
 // op(A) op(B) into out, likewise.
 // The transposes are template parameters so that each call compiles one Eigen product, not four.
@@ -163,10 +176,10 @@ template <int N, bool TA, bool TB, class AM, class BM, class OM>
 void product(const AM& A, const BM& B, OM&& out) {
   if constexpr (N == Eigen::Dynamic)
     if (A.rows() >= detail::kLapackOrder) return detail::multiply(A, TA, B, TB, out);
-  if constexpr (TA && TB) out.noalias() = A.transpose() * B.transpose();
-  else if constexpr (TA) out.noalias() = A.transpose() * B;
-  else if constexpr (TB) out.noalias() = A * B.transpose();
-  else out.noalias() = A * B;
+  if constexpr (TA && TB) out.noalias() = small_product<N>(A.transpose(), B.transpose());
+  else if constexpr (TA) out.noalias() = small_product<N>(A.transpose(), B);
+  else if constexpr (TB) out.noalias() = small_product<N>(A, B.transpose());
+  else out.noalias() = small_product<N>(A, B);
 }
 
 // Debug builds (the sanitizer run) instantiate sizes 1 and 2 only — their special cases — so
@@ -188,38 +201,6 @@ decltype(auto) with_size(Eigen::Index n, F&& f) {
   }
 }
 
-// One-sided (Hestenes) Jacobi SVD of a small fixed-size B: on return B holds B V = U Σ, V the
-// right singular vectors and sigma the singular values (unsorted).  Rotations act on columns
-// only, which keeps the small singular values to high relative accuracy (Demmel–Veselić) at a
-// fraction of the two-sided JacobiSVD's cost for 2×2..8×8 — the NT scaling of every small block.
-template <int N>
-void one_sided_jacobi_svd(Fixed<N>& B, Fixed<N>& V, Eigen::Matrix<double, N, 1>& sigma) {
-  V.setIdentity();
-  for (int sweep = 0; sweep < 40; ++sweep) {
-    bool rotated = false;
-    for (int p = 0; p < N - 1; ++p)
-      for (int q = p + 1; q < N; ++q) {
-        const double alpha = B.col(p).squaredNorm(), beta = B.col(q).squaredNorm();
-        const double gamma = B.col(p).dot(B.col(q));
-        if (!(std::fabs(gamma) > 1e-15 * std::sqrt(alpha * beta))) continue;
-        rotated = true;
-        const double zeta = (beta - alpha) / (2.0 * gamma);
-        const double t = (zeta >= 0 ? 1.0 : -1.0) / (std::fabs(zeta) + std::sqrt(1.0 + zeta * zeta));
-        const double c = 1.0 / std::sqrt(1.0 + t * t), s = c * t;
-        for (int i = 0; i < N; ++i) {
-          const double bp = B(i, p), bq = B(i, q);
-          B(i, p) = c * bp - s * bq;
-          B(i, q) = s * bp + c * bq;
-          const double vp = V(i, p), vq = V(i, q);
-          V(i, p) = c * vp - s * vq;
-          V(i, q) = s * vp + c * vq;
-        }
-      }
-    if (!rotated) break;
-  }
-  sigma = B.colwise().norm().transpose();
-}
-
 // Largest α with L Lᵀ + α Δ ⪰ 0, from the eigenvalues of L⁻¹ Δ L⁻ᵀ (∞ when Δ ⪰ 0).  The
 // Cholesky factor of the iterate itself is used, not the scaled point, so that the step is exact
 // even when the scaling matrix is ill-conditioned.
@@ -235,13 +216,11 @@ double max_step_psd(const Mat& L, const Mat& delta) {
     } else if constexpr (N == 2) {
       const double a = work(0, 0), b = 0.5 * (work(1, 0) + work(0, 1)), d = work(1, 1);
       return 0.5 * (a + d) - std::sqrt(0.25 * (a - d) * (a - d) + b * b);
+    } else if constexpr (N == Eigen::Dynamic) {
+      Eigen::SelfAdjointEigenSolver<M> es(work, Eigen::EigenvaluesOnly);
+      return es.eigenvalues()[0];
     } else {
-      if constexpr (N == Eigen::Dynamic) {
-        Eigen::SelfAdjointEigenSolver<M> es(work, Eigen::EigenvaluesOnly);
-        return es.eigenvalues()[0];
-      } else {
-        return detail::jacobi_min_eigenvalue<N>(0.5 * (work + work.transpose()));
-      }
+      return detail::jacobi_min_eigenvalue<N>(0.5 * (work + work.transpose()));
     }
   });
   return lmin < 0 ? -1.0 / lmin : std::numeric_limits<double>::infinity();
@@ -653,7 +632,7 @@ void Solver::scaling() {
         V(0, 0) = 1.0;
       } else if constexpr (N != Eigen::Dynamic) {
         Eigen::Matrix<double, N, 1> sigma;
-        one_sided_jacobi_svd<N>(B, V, sigma);
+        detail::one_sided_jacobi_svd<N>(B, V, sigma);
         b.lambda = sigma;
       } else if (b.n <= 16) {
         Eigen::JacobiSVD<M> svd(B, Eigen::ComputeFullV);
@@ -730,7 +709,7 @@ void Solver::assemble_psd(PsdBlock& b, Sink&& sink) {
       work.setZero();
       for (std::size_t e = 0; e < ta.value.size(); ++e) work.row(ta.row[e]) += ta.value[e] * W.row(ta.col[e]);
       if (ta.route == Term::Route::full) {
-        wfw.noalias() = W * work;  // W Fₐ W
+        wfw.noalias() = small_product<N>(W, work);  // W Fₐ W
         for (std::size_t c = a; c < nt; ++c) {
           const Term& tc = b.terms[c];
           double s = 0;
