@@ -15,6 +15,9 @@ namespace {
 
 template <int N>
 using Fixed = Eigen::Matrix<double, N, N>;
+// The references are computed in dynamic size: instantiated for seven fixed sizes, Eigen's
+// decompositions and products made this the slowest file of the sanitizer build (72 s).
+using Dynamic = Eigen::MatrixXd;
 
 template <int N>
 Fixed<N> random_fixed(std::mt19937& rng, double spread) {
@@ -30,19 +33,23 @@ void check_size(std::mt19937& rng) {
   for (int trial = 0; trial < 500; ++trial) {
     const Fixed<N> b = random_fixed<N>(rng, trial % 2 == 0 ? 0.0 : 2.0);
     // Indefinite symmetric: λmin to a few ulps of ‖A‖; Cholesky must fail as Eigen's does.
+    const Dynamic bd = b;
     const Fixed<N> sym = b + b.transpose();
-    Eigen::SelfAdjointEigenSolver<Fixed<N>> es(sym, Eigen::EigenvaluesOnly);
-    ASSERT_LE(std::fabs(jacobi_min_eigenvalue<N>(sym) - es.eigenvalues()[0]), 1e-13 * sym.norm());
+    const Dynamic sym_d = sym;
+    Eigen::SelfAdjointEigenSolver<Dynamic> es(sym_d, Eigen::EigenvaluesOnly);
+    ASSERT_LE(std::fabs(jacobi_min_eigenvalue<N>(sym) - es.eigenvalues()[0]), 1e-13 * sym_d.norm());
     Fixed<N> factor;
-    ASSERT_EQ(small_cholesky<N>(sym, factor), Eigen::LLT<Fixed<N>>(sym).info() == Eigen::Success);
+    ASSERT_EQ(small_cholesky<N>(sym, factor), Eigen::LLT<Dynamic>(sym_d).info() == Eigen::Success);
     // Positive definite, condition up to ~1e8: the factor reproduces A, its upper triangle is zero,
     // and λmin is found to relative accuracy of ‖A‖.
-    const Fixed<N> spd = b * b.transpose() + 1e-8 * b.squaredNorm() * Fixed<N>::Identity();
+    const Dynamic spd_d = bd * bd.transpose() + 1e-8 * bd.squaredNorm() * Dynamic::Identity(N, N);
+    const Fixed<N> spd = spd_d;
     ASSERT_TRUE(small_cholesky<N>(spd, factor));
-    ASSERT_LE((factor * factor.transpose() - spd).norm(), 1e-14 * spd.norm());
-    ASSERT_EQ(Fixed<N>(factor.template triangularView<Eigen::StrictlyUpper>()).norm(), 0.0);
-    Eigen::SelfAdjointEigenSolver<Fixed<N>> es_spd(spd, Eigen::EigenvaluesOnly);
-    ASSERT_LE(std::fabs(jacobi_min_eigenvalue<N>(spd) - es_spd.eigenvalues()[0]), 1e-13 * spd.norm());
+    const Dynamic factor_d = factor;
+    ASSERT_LE((factor_d * factor_d.transpose() - spd_d).norm(), 1e-14 * spd_d.norm());
+    ASSERT_EQ(Dynamic(factor_d.triangularView<Eigen::StrictlyUpper>()).norm(), 0.0);
+    Eigen::SelfAdjointEigenSolver<Dynamic> es_spd(spd_d, Eigen::EigenvaluesOnly);
+    ASSERT_LE(std::fabs(jacobi_min_eigenvalue<N>(spd) - es_spd.eigenvalues()[0]), 1e-13 * spd_d.norm());
   }
 }
 
@@ -69,22 +76,22 @@ void check_svd(std::mt19937& rng) {
     Fixed<N> us = b, v;
     Vector sigma;
     one_sided_jacobi_svd<N>(us, v, sigma);
-    ASSERT_LE((v.transpose() * v - Fixed<N>::Identity()).norm(), 1e-14 * N);
-    ASSERT_LE((b * v - us).norm(), 1e-14 * N * b.norm());
-    const Fixed<N> gram = us.transpose() * us;
-    ASSERT_LE(Fixed<N>(gram - Fixed<N>(gram.diagonal().asDiagonal())).norm(), 1e-14 * N * b.squaredNorm());
-    Vector sorted = sigma;
+    const Dynamic bd = b, ud = us, vd = v;
+    ASSERT_LE((vd.transpose() * vd - Dynamic::Identity(N, N)).norm(), 1e-14 * N);
+    ASSERT_LE((bd * vd - ud).norm(), 1e-14 * N * bd.norm());
+    const Dynamic gram = ud.transpose() * ud;
+    ASSERT_LE(Dynamic(gram - Dynamic(gram.diagonal().asDiagonal())).norm(), 1e-14 * N * bd.squaredNorm());
+    Eigen::VectorXd sorted = sigma;
     std::sort(sorted.data(), sorted.data() + N, std::greater<double>());
-    // Dynamic size: GCC 12 warns (maybe-uninitialized) inside the fixed-size 2×2 JacobiSVD.
-    const Eigen::JacobiSVD<Eigen::MatrixXd> reference{Eigen::MatrixXd(b)};
-    ASSERT_LE((sorted - reference.singularValues()).norm(), 1e-14 * N * b.norm());
+    const Eigen::JacobiSVD<Dynamic> reference(bd);
+    ASSERT_LE((sorted - reference.singularValues()).norm(), 1e-14 * N * bd.norm());
 
-    Fixed<N> c = random_fixed<N>(rng, 0.0) + 2.0 * std::sqrt(double(N)) * Fixed<N>::Identity();
-    Vector d;
+    const Dynamic c = Dynamic(random_fixed<N>(rng, 0.0)) + 2.0 * std::sqrt(double(N)) * Dynamic::Identity(N, N);
+    Eigen::VectorXd d(N);
     for (int i = 0; i < N; ++i) d[i] = std::pow(10.0, -16.0 * i / std::max(1, N - 1));  // 1 .. 1e-16
     Fixed<N> graded = c * d.asDiagonal(), ignored;
     one_sided_jacobi_svd<N>(graded, ignored, sigma);
-    double log_product = 0, log_expected = std::log(std::fabs(c.determinant()));
+    double log_product = 0, log_expected = std::log(std::fabs(Eigen::PartialPivLU<Dynamic>(c).determinant()));
     for (int i = 0; i < N; ++i) log_product += std::log(sigma[i]), log_expected += std::log(d[i]);
     ASSERT_NEAR(log_product, log_expected, 1e-12 * N);
   }
