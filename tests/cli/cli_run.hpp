@@ -2,6 +2,7 @@
 // captures the exit code, stdout and stderr.  Shared by the CLI tests of every module.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -26,12 +27,14 @@ inline std::string slurp(const std::filesystem::path& p) {
   return s.str();
 }
 
-// A folder of this test process (named after `prefix` and the pid), removed with everything in
-// it when the process exits normally.
+// A folder of this test process (named after `prefix` and the pid; one per process, so the
+// first call's prefix names it), removed with everything in it when the process exits normally
+// and every test passed: after a failure it stays, with the inputs and outputs of the runs.
 inline std::filesystem::path scratch(const std::string& prefix = "trailercert-cli-") {
   struct Folder {
     std::filesystem::path path;
     ~Folder() {
+      if (::testing::UnitTest::GetInstance()->Failed()) return;
       std::error_code ignored;  // a folder that cannot be removed must not fail the test run
       std::filesystem::remove_all(path, ignored);
     }

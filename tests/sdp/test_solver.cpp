@@ -94,6 +94,23 @@ TEST(SdpSolver, LargeBlocksOnBothRoutesReachThePlantedOptimum) {
   EXPECT_GE(min_eigenvalue(r.solution.Z), -1e-12);
 }
 
+// Blocks of order 5–8 with dense Fᵢ take the svec form (F̃ᵀ(W ⊛ W)F̃ for their Schur entries,
+// F̃ products for A and A*); 3 and 4 stay on the sparse routes, in the same problem.
+TEST(SdpSolver, SvecBlocksReachThePlantedOptimum) {
+  for (unsigned seed = 21; seed <= 23; ++seed) {
+    Planted t = planted(seed, {5, 7, 8, 3, 4}, 2, 15);
+    Result r = solve(t.problem);
+    ASSERT_EQ(r.info.status, Status::solved) << "seed " << seed << "\n" << r.info.FullReport();
+    EXPECT_NEAR(r.info.primal_objective, t.optimum, 1e-7 * (1 + std::fabs(t.optimum))) << seed;
+    EXPECT_LE(worst(r.info), 1e-7);
+    EXPECT_LE((r.solution.x - t.x).lpNorm<Eigen::Infinity>(), 1e-5 * (1 + t.x.lpNorm<Eigen::Infinity>())) << seed;
+    EXPECT_GE(min_eigenvalue(r.solution.Y), -1e-12);
+    EXPECT_GE(min_eigenvalue(r.solution.Z), -1e-12);
+    // A wrong Schur complement stalls (a mutated W ⊛ W ends in numerical-error) or takes many more steps.
+    EXPECT_LE(r.info.iterations, 30) << seed;
+  }
+}
+
 // A new last variable repeats variable 1 (same Fᵢ, same cost): the Schur complement is singular.
 Problem with_duplicated_first_variable(const Problem& original) {
   Problem p = original;

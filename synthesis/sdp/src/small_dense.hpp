@@ -2,7 +2,7 @@
 // for eight sizes, Eigen::LLT and Eigen::SelfAdjointEigenSolver were most of the time GCC took to
 // compile solver.cpp (its front end, in their instantiations).  These are plain loops.
 // The NT scaling's SVD is here for a second reason: Eigen's two-sided JacobiSVD costs several
-// times more on these sizes and loses the small singular values' relative accuracy.
+// times more on these sizes.
 #pragma once
 
 #include <Eigen/Dense>

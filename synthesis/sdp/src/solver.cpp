@@ -98,6 +98,14 @@ struct PsdBlock {
   int n = 0;
   std::vector<Term> terms;  // densest first (see setup); F₀ is the term with var == m
   Mat F0;  // F₀ on this block, dense (fixed)
+  // The svec form of a small block's terms (chosen in setup where it is cheaper): column t is
+  // svec(F_t) of terms[t], the lower triangle column by column with off-diagonal entries times √2,
+  // so that ⟨A, B⟩ = svec(A)ᵀ svec(B).  Then A(M) on the block is one product F̃ᵀ svec(M),
+  // Σ cₜ Fₜ is F̃ c, and the block's Schur entries are F̃ᵀ (W ⊛ W) F̃: dense products in place of
+  // loops over scattered entries.
+  bool svec = false;
+  Mat svec_terms;  // F̃
+  Vec svec_work, term_values, term_coefs;
   Mat Y, Z, Ly, Lz, R, Rt, W, rd, rdt, F0t, Qz, Qt, dYt, dZt, dY, dZ, G, Yp, Zp, work, corr;
   Mat saved_dY, saved_dZ;  // a direction kept while another is tried
   Vec lambda;
@@ -119,6 +127,51 @@ double dot_term(const Term& t, const Mat& M) {
 
 void add_term(const Term& t, double scale, Mat& M) {
   for (std::size_t e = 0; e < t.value.size(); ++e) M(t.row[e], t.col[e]) += scale * t.value[e];
+}
+
+// svec index of (i, j), i ≥ j, in an n×n block: the lower triangle column by column.
+int svec_index(int n, int i, int j) { return j * n - j * (j - 1) / 2 + (i - j); }
+
+// b.term_values[t] = ⟨F_t, M⟩ for every term of the block, both triangles of M read (as dot_term).
+void term_dots(PsdBlock& b, const Mat& M) {
+  b.term_values.resize(static_cast<Eigen::Index>(b.terms.size()));
+  if (!b.svec) {
+    for (std::size_t t = 0; t < b.terms.size(); ++t) b.term_values[static_cast<Eigen::Index>(t)] = dot_term(b.terms[t], M);
+    return;
+  }
+  const double r = std::sqrt(0.5);
+  Vec& v = b.svec_work;
+  for (int j = 0, k = 0; j < b.n; ++j) {
+    v[k++] = M(j, j);
+    for (int i = j + 1; i < b.n; ++i) v[k++] = r * (M(i, j) + M(j, i));
+  }
+  b.term_values.noalias() = b.svec_terms.transpose() * v;
+}
+
+// b.term_coefs[t] = coef(terms[t]) for every term of the block.
+template <class F>
+void set_coefs(PsdBlock& b, F&& coef) {
+  b.term_coefs.resize(static_cast<Eigen::Index>(b.terms.size()));
+  for (std::size_t t = 0; t < b.terms.size(); ++t) b.term_coefs[static_cast<Eigen::Index>(t)] = coef(b.terms[t]);
+}
+
+// M += Σₜ b.term_coefs[t] F_t (as add_term, term by term).
+void add_terms(PsdBlock& b, Mat& M) {
+  if (!b.svec) {
+    for (std::size_t t = 0; t < b.terms.size(); ++t)
+      if (const double c = b.term_coefs[static_cast<Eigen::Index>(t)]; c != 0.0) add_term(b.terms[t], c, M);
+    return;
+  }
+  const double r = std::sqrt(0.5);
+  Vec& v = b.svec_work;
+  v.noalias() = b.svec_terms * b.term_coefs;
+  for (int j = 0, k = 0; j < b.n; ++j) {
+    M(j, j) += v[k++];
+    for (int i = j + 1; i < b.n; ++i, ++k) {
+      M(i, j) += r * v[k];
+      M(j, i) += r * v[k];
+    }
+  }
 }
 
 // Small blocks dominate the LMIs synthesis writes (1,024 blocks of 4×4 is typical): the
@@ -144,9 +197,9 @@ M square(Eigen::Index n) {
 }
 
 // A B as an Eigen expression.  Fixed sizes use lazyProduct, the coefficient-wise product: Eigen's
-// default for a fixed-size product switches to its blocked GEMM kernel (packing included) once
-// rows + cols + depth reaches 20, i.e. from 7×7 on, which costs more than the arithmetic of a
-// 7×7 or 8×8 product (10 % of all instructions of the 64-block 8×8 benchmark).
+// default for a fixed-size product switches to its blocked GEMM kernel (packing included) for
+// 8×8, which costs more than the arithmetic of an 8×8 product (10 % of all instructions of the
+// 64-block 8×8 benchmark); up to 7×7 the default already is the coefficient-wise product.
 template <int N, class AM, class BM>
 auto small_product(const AM& A, const BM& B) {
   if constexpr (N == Eigen::Dynamic) return A * B;
@@ -313,7 +366,7 @@ class Solver {
   void build_direction(const Vec& dx, double dtau, double eta, bool with_g);
   void first_direction(double eta, double rtau);
   void finish_direction(bool with_g);
-  void direction_products(Vec& ay, double& f0y) const;
+  void direction_products(Vec& ay, double& f0y);
   double max_step() const;
   bool take_step(double alpha);
   void save_direction();
@@ -334,6 +387,9 @@ class Solver {
   std::vector<int> block_index_;  // problem block k -> index in psd_ (or -1 for the LP block)
   LpBlock lp_;
   std::unique_ptr<detail::SchurSystem> schur_;
+  // Scratch of the svec Schur assembly, shared by the blocks and sized in setup for the largest
+  // (blocks use its top-left corner, so mixed orders allocate nothing per iteration).
+  Mat kron_, kron_terms_, local_schur_;
 
   Vec x_, dx_, rp_, u_, q_, p_, rhs_, saved_dx_;
   double saved_dtau_ = 0, saved_dkappa_ = 0;
@@ -410,6 +466,7 @@ void Solver::setup() {
 
   // Route per term: SDPA's three ways of forming ⟨Fⱼ, W Fᵢ W⟩ (Fujisawa–Kojima–Nakata), by cost.
   std::vector<std::pair<int, int>> pattern;
+  Eigen::Index svec_rows = 0, svec_cols = 0;
   for (std::size_t k = 0; k < psd_.size(); ++k) {
     PsdBlock& b = psd_[k];
     b.terms = std::move(by_var[k]);
@@ -422,7 +479,7 @@ void Solver::setup() {
       return a.value.size() != c.value.size() ? a.value.size() > c.value.size() : a.var < c.var;
     });
     const double n = b.n;
-    double later = 0;
+    double later = 0, sparse_cost = 0;
     for (auto it = b.terms.rbegin(); it != b.terms.rend(); ++it) {
       const double nnz = static_cast<double>(it->value.size());
       later += nnz;
@@ -432,12 +489,40 @@ void Solver::setup() {
       it->route = (pairs <= rows && pairs <= full) ? Term::Route::pairs
                   : (rows <= full)                  ? Term::Route::rows
                                                     : Term::Route::full;
+      sparse_cost += std::min({full, rows, pairs});
+    }
+    // The svec form for blocks of order 5–8 when its dense products, (s² + sT)·T multiply–adds
+    // with s = n(n+1)/2 and T terms, cost at most 3 times the sparse routes' count: the routes'
+    // loops over scattered entries take about 6 instructions per multiply–add, the dense
+    // products 1–2.  (The count leaves out A(M) and A*(c), s·T against the terms' nonzeros, six
+    // or more times per iteration: small next to the Schur entries for the blocks chosen.)  Measured (callgrind, whole benchmark run): 6×6 and 8×8 blocks −10 %
+    // instructions; 4×4 blocks no gain (−1 % on 64 blocks, +3 % on tdt-backward-box-1024), where
+    // Eigen's product overhead is as large as the arithmetic saved.
+    const double sv = n * (n + 1) / 2, nt = static_cast<double>(b.terms.size());
+    if (b.n >= 5 && b.n <= 8 && !b.terms.empty() && (sv * sv + sv * nt) * nt <= 3 * sparse_cost) {
+      b.svec = true;
+      const int dim = b.n * (b.n + 1) / 2;
+      b.svec_terms = Mat::Zero(dim, static_cast<Eigen::Index>(b.terms.size()));
+      for (std::size_t t = 0; t < b.terms.size(); ++t) {
+        const Term& term = b.terms[t];
+        for (std::size_t e = 0; e < term.value.size(); ++e) {
+          const int i = term.row[e], j = term.col[e];
+          if (i < j) continue;  // both triangles are listed: the lower one carries the entry
+          b.svec_terms(svec_index(b.n, i, j), static_cast<Eigen::Index>(t)) += (i == j ? 1.0 : std::sqrt(2.0)) * term.value[e];
+        }
+      }
+      b.svec_work.resize(dim);
+      svec_rows = std::max<Eigen::Index>(svec_rows, dim);
+      svec_cols = std::max<Eigen::Index>(svec_cols, b.svec_terms.cols());
     }
     for (std::size_t a = 0; a < b.terms.size(); ++a)
       for (std::size_t c = a; c < b.terms.size(); ++c)
         if (b.terms[a].var < m_ && b.terms[c].var < m_)
           pattern.emplace_back(std::min(b.terms[a].var, b.terms[c].var), std::max(b.terms[a].var, b.terms[c].var));
   }
+  kron_.resize(svec_rows, svec_rows);
+  kron_terms_.resize(svec_rows, svec_cols);
+  local_schur_.resize(svec_cols, svec_cols);
   for (const auto& row : lp_.rows)
     for (std::size_t a = 0; a < row.size(); ++a)
       for (std::size_t c = a; c < row.size(); ++c)
@@ -555,16 +640,11 @@ void Solver::residuals() {
   double rd_norm2 = 0;
   for (auto& b : psd_) {
     b.rd = -b.Z;
-    for (const Term& t : b.terms) {
-      const double s = dot_term(t, b.Y);
-      if (t.var < m_) {
-        rp_[t.var] += s;
-        add_term(t, x_[t.var], b.rd);
-      } else {
-        f0y_ += s;
-        add_term(t, -tau_, b.rd);
-      }
-    }
+    term_dots(b, b.Y);
+    for (std::size_t k = 0; k < b.terms.size(); ++k)
+      (b.terms[k].var < m_ ? rp_[b.terms[k].var] : f0y_) += b.term_values[static_cast<Eigen::Index>(k)];
+    set_coefs(b, [&](const Term& t) { return t.var < m_ ? x_[t.var] : -tau_; });
+    add_terms(b, b.rd);
     rd_norm2 += b.rd.squaredNorm();
     yz_ += (b.Y.array() * b.Z.array()).sum();
   }
@@ -681,6 +761,36 @@ void Solver::scaling() {
 // in arithmetic there, and those blocks are the synthesis LMIs' (thousands of 4×4).
 template <class Sink>
 void Solver::assemble_psd(PsdBlock& b, Sink&& sink) {
+  if (b.svec) {
+    // K = W ⊛ W, svec(W A W) = K svec(A) for symmetric A:
+    //   K[(ij),(kl)] = cᵢⱼ cₖₗ (Wᵢₖ Wⱼₗ + Wᵢₗ Wⱼₖ)/2, c = 1 on the diagonal and √2 off it,
+    // from the symmetric part of W (R Rᵀ is symmetric only up to rounding).
+    const int n = b.n;
+    const Eigen::Index dim = b.svec_terms.rows(), nt = b.svec_terms.cols();
+    auto kron = kron_.topLeftCorner(dim, dim);
+    b.work = 0.5 * (b.W + b.W.transpose());  // b.work is this function's scratch, as below
+    const Mat& w = b.work;
+    const double root2 = std::sqrt(2.0);
+    for (int j = 0, p = 0; j < n; ++j)
+      for (int i = j; i < n; ++i, ++p) {
+        const double cij = 0.5 * (i == j ? 1.0 : root2);
+        int q = p;  // from (k, l) = (i, j) on: the upper triangle of K, mirrored
+        for (int l = j; l < n; ++l)
+          for (int k = (l == j ? i : l); k < n; ++k, ++q) {
+            const double c = cij * (k == l ? 1.0 : root2);
+            kron(p, q) = kron(q, p) = c * (w(i, k) * w(j, l) + w(i, l) * w(j, k));
+          }
+      }
+    // Eigen's GEMM.  Tried and slower in wall time: coefficient-wise lazyProduct and
+    // hand-written column updates that skip F̃'s zeros.
+    auto kron_terms = kron_terms_.topLeftCorner(dim, nt);
+    auto local = local_schur_.topLeftCorner(nt, nt);
+    kron_terms.noalias() = kron * b.svec_terms;
+    local.noalias() = b.svec_terms.transpose() * kron_terms;
+    for (Eigen::Index a = 0; a < nt; ++a)
+      for (Eigen::Index c = a; c < nt; ++c) sink(static_cast<std::size_t>(a), static_cast<std::size_t>(c), local(a, c));
+    return;
+  }
   b.work.setZero(b.n, b.n);
   b.G.resize(b.n, b.n);
   with_size(b.n, [&](auto size) {
@@ -778,10 +888,10 @@ void Solver::prepare_tau_elimination() {
   for (auto& b : psd_) {
     b.work.setZero(b.n, b.n);
     b.Qz.setZero(b.n, b.n);
-    for (const Term& t : b.terms) {
-      add_term(t, t.var < m_ ? -v[t.var] : 1.0, b.work);
-      add_term(t, t.var < m_ ? q_[t.var] : -1.0, b.Qz);  // Q = A*(q) − F₀
-    }
+    set_coefs(b, [&](const Term& t) { return t.var < m_ ? -v[t.var] : 1.0; });
+    add_terms(b, b.work);  // F₀ − A*(v)
+    set_coefs(b, [&](const Term& t) { return t.var < m_ ? q_[t.var] : -1.0; });
+    add_terms(b, b.Qz);  // Q = A*(q) − F₀
     b.Qt.resize(b.n, b.n);
     b.F0t.resize(b.n, b.n);
     with_size(b.n, [&](auto size) {
@@ -817,8 +927,9 @@ void Solver::direction(double eta, double rtau) {
       const M scaled = view<N>(b.G) - eta * view<N>(b.rdt);
       r_x_rt<N>(R, scaled, view<N>(b.dY));
     });
-    for (const Term& t : b.terms)
-      if (t.var < m_) rhs_[t.var] += dot_term(t, b.dY);
+    term_dots(b, b.dY);
+    for (std::size_t k = 0; k < b.terms.size(); ++k)
+      if (b.terms[k].var < m_) rhs_[b.terms[k].var] += b.term_values[static_cast<Eigen::Index>(k)];
   }
   const Vec tlp = lp_.r.cwiseProduct(lp_.g) - eta * lp_.r.cwiseProduct(lp_.r).cwiseProduct(lp_.rd);
   for (int l = 0; l < lp_.n; ++l)
@@ -875,8 +986,8 @@ void Solver::first_direction(double eta, double rtau) {
   double f0y = 0;
   for (auto& b : psd_) {
     b.dZ.setZero(b.n, b.n);
-    for (const Term& t : b.terms)
-      if (t.var < m_) add_term(t, p_[t.var], b.dZ);
+    set_coefs(b, [&](const Term& t) { return t.var < m_ ? p_[t.var] : 0.0; });
+    add_terms(b, b.dZ);
     b.dZt.resize(b.n, b.n);
     with_size(b.n, [&](auto size) {
       constexpr int N = decltype(size)::value;
@@ -934,7 +1045,8 @@ void Solver::finish_direction(bool with_g) {
 void Solver::build_direction(const Vec& dx, double dtau, double eta, bool with_g) {
   for (auto& b : psd_) {
     b.dZ = eta * b.rd;
-    for (const Term& t : b.terms) add_term(t, t.var < m_ ? dx[t.var] : -dtau, b.dZ);
+    set_coefs(b, [&](const Term& t) { return t.var < m_ ? dx[t.var] : -dtau; });
+    add_terms(b, b.dZ);
     b.dZt.resize(b.n, b.n);
     with_size(b.n, [&](auto size) {
       constexpr int N = decltype(size)::value;
@@ -949,15 +1061,17 @@ void Solver::build_direction(const Vec& dx, double dtau, double eta, bool with_g
 }
 
 // A(dY) and ⟨F₀, dY⟩ of the current direction.
-void Solver::direction_products(Vec& ay, double& f0y) const {
+void Solver::direction_products(Vec& ay, double& f0y) {
   ay = Vec::Zero(m_);
   f0y = 0;
-  for (const auto& b : psd_)
-    for (const Term& t : b.terms) {
-      const double v = dot_term(t, b.dY);
-      if (t.var < m_) ay[t.var] += v;
+  for (auto& b : psd_) {
+    term_dots(b, b.dY);
+    for (std::size_t k = 0; k < b.terms.size(); ++k) {
+      const double v = b.term_values[static_cast<Eigen::Index>(k)];
+      if (b.terms[k].var < m_) ay[b.terms[k].var] += v;
       else f0y += v;
     }
+  }
   for (int l = 0; l < lp_.n; ++l)
     for (auto [var, v] : lp_.rows[static_cast<std::size_t>(l)]) {
       if (var < m_) ay[var] += v * lp_.dy[l];
