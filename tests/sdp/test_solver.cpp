@@ -94,8 +94,9 @@ TEST(SdpSolver, LargeBlocksOnBothRoutesReachThePlantedOptimum) {
   EXPECT_GE(min_eigenvalue(r.solution.Z), -1e-12);
 }
 
-// Blocks of order 5–8 with dense Fᵢ take the svec form (F̃ᵀ(W ⊛ W)F̃ for their Schur entries,
-// F̃ products for A and A*); 3 and 4 stay on the sparse routes, in the same problem.
+// Blocks of order 4–8 with dense Fᵢ take the svec form (F̃ᵀ(W ⊛ W)F̃ for their Schur entries,
+// F̃ products for A and A*: with the svec length fixed for 4–6, by GEMM for 7–8); 3 stays on
+// the sparse routes, in the same problem.
 TEST(SdpSolver, SvecBlocksReachThePlantedOptimum) {
   for (unsigned seed = 21; seed <= 23; ++seed) {
     Planted t = planted(seed, {5, 7, 8, 3, 4}, 2, 15);

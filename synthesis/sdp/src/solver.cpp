@@ -105,7 +105,7 @@ struct PsdBlock {
   // loops over scattered entries.
   bool svec = false;
   Mat svec_terms;  // F̃
-  Vec svec_work, term_values, term_coefs;
+  Vec term_values, term_coefs;  // per term: ⟨F_t, M⟩ of term_dots, the coefficients of add_terms
   Mat Y, Z, Ly, Lz, R, Rt, W, rd, rdt, F0t, Qz, Qt, dYt, dZt, dY, dZ, G, Yp, Zp, work, corr;
   Mat saved_dY, saved_dZ;  // a direction kept while another is tried
   Vec lambda;
@@ -132,6 +132,36 @@ void add_term(const Term& t, double scale, Mat& M) {
 // svec index of (i, j), i ≥ j, in an n×n block: the lower triangle column by column.
 int svec_index(int n, int i, int j) { return j * n - j * (j - 1) / 2 + (i - j); }
 
+// f(integral_constant<S>) with S = n(n+1)/2, the svec length of an n×n block, for orders 4–6,
+// whose svec products run column by column with that length fixed; Dynamic, i.e. Eigen's GEMM
+// and GEMV, for orders 7 and 8 (fewer instructions there: 698 M against 791 M for the 64-block
+// 8×8 benchmark) and in Debug builds (the sanitizer run), which instantiate that one alone.
+template <class F>
+void with_svec_rows(int n, F&& f) {
+#ifdef NDEBUG
+  switch (n) {
+    case 4: return f(std::integral_constant<int, 10>{});
+    case 5: return f(std::integral_constant<int, 15>{});
+    case 6: return f(std::integral_constant<int, 21>{});
+    default: break;
+  }
+#endif
+  f(std::integral_constant<int, Eigen::Dynamic>{});
+}
+template <int S>
+using SvecVector = Eigen::Matrix<double, S, 1>;
+template <int S>
+SvecVector<S> svec_zero(Eigen::Index dim) {
+  if constexpr (S == Eigen::Dynamic) return SvecVector<S>::Zero(dim);
+  else return SvecVector<S>::Zero();
+}
+// F̃ of the block, its row count fixed at compile time where S is.
+template <int S>
+auto svec_columns(const PsdBlock& b) {
+  return Eigen::Map<const Eigen::Matrix<double, S, Eigen::Dynamic>>(b.svec_terms.data(), b.svec_terms.rows(),
+                                                                     b.svec_terms.cols());
+}
+
 // b.term_values[t] = ⟨F_t, M⟩ for every term of the block, both triangles of M read (as dot_term).
 void term_dots(PsdBlock& b, const Mat& M) {
   b.term_values.resize(static_cast<Eigen::Index>(b.terms.size()));
@@ -139,13 +169,19 @@ void term_dots(PsdBlock& b, const Mat& M) {
     for (std::size_t t = 0; t < b.terms.size(); ++t) b.term_values[static_cast<Eigen::Index>(t)] = dot_term(b.terms[t], M);
     return;
   }
-  const double r = std::sqrt(0.5);
-  Vec& v = b.svec_work;
-  for (int j = 0, k = 0; j < b.n; ++j) {
-    v[k++] = M(j, j);
-    for (int i = j + 1; i < b.n; ++i) v[k++] = r * (M(i, j) + M(j, i));
-  }
-  b.term_values.noalias() = b.svec_terms.transpose() * v;
+  with_svec_rows(b.n, [&](auto rows) {
+    constexpr int S = decltype(rows)::value;
+    const double r = std::sqrt(0.5);
+    SvecVector<S> v = svec_zero<S>(b.svec_terms.rows());
+    for (int j = 0, k = 0; j < b.n; ++j) {
+      v[k++] = M(j, j);
+      for (int i = j + 1; i < b.n; ++i) v[k++] = r * (M(i, j) + M(j, i));
+    }
+    const auto terms = svec_columns<S>(b);
+    if constexpr (S == Eigen::Dynamic) b.term_values.noalias() = terms.transpose() * v;
+    else
+      for (Eigen::Index t = 0; t < terms.cols(); ++t) b.term_values[t] = terms.col(t).dot(v);
+  });
 }
 
 // b.term_coefs[t] = coef(terms[t]) for every term of the block.
@@ -162,16 +198,23 @@ void add_terms(PsdBlock& b, Mat& M) {
       if (const double c = b.term_coefs[static_cast<Eigen::Index>(t)]; c != 0.0) add_term(b.terms[t], c, M);
     return;
   }
-  const double r = std::sqrt(0.5);
-  Vec& v = b.svec_work;
-  v.noalias() = b.svec_terms * b.term_coefs;
-  for (int j = 0, k = 0; j < b.n; ++j) {
-    M(j, j) += v[k++];
-    for (int i = j + 1; i < b.n; ++i, ++k) {
-      M(i, j) += r * v[k];
-      M(j, i) += r * v[k];
+  with_svec_rows(b.n, [&](auto rows) {
+    constexpr int S = decltype(rows)::value;
+    const double r = std::sqrt(0.5);
+    const auto terms = svec_columns<S>(b);
+    SvecVector<S> v = svec_zero<S>(terms.rows());
+    if constexpr (S == Eigen::Dynamic) v.noalias() = terms * b.term_coefs;
+    else
+      for (Eigen::Index t = 0; t < terms.cols(); ++t)
+        if (const double c = b.term_coefs[t]; c != 0.0) v += c * terms.col(t);
+    for (int j = 0, k = 0; j < b.n; ++j) {
+      M(j, j) += v[k++];
+      for (int i = j + 1; i < b.n; ++i, ++k) {
+        M(i, j) += r * v[k];
+        M(j, i) += r * v[k];
+      }
     }
-  }
+  });
 }
 
 // Small blocks dominate the LMIs synthesis writes (1,024 blocks of 4×4 is typical): the
@@ -387,8 +430,8 @@ class Solver {
   std::vector<int> block_index_;  // problem block k -> index in psd_ (or -1 for the LP block)
   LpBlock lp_;
   std::unique_ptr<detail::SchurSystem> schur_;
-  // Scratch of the svec Schur assembly, shared by the blocks and sized in setup for the largest
-  // (blocks use its top-left corner, so mixed orders allocate nothing per iteration).
+  // Scratch of the svec Schur assembly (W ⊛ W, K F̃, F̃ᵀK F̃), shared by the blocks and sized in
+  // setup for the largest, so that mixed orders allocate nothing per iteration.
   Mat kron_, kron_terms_, local_schur_;
 
   Vec x_, dx_, rp_, u_, q_, p_, rhs_, saved_dx_;
@@ -491,15 +534,14 @@ void Solver::setup() {
                                                     : Term::Route::full;
       sparse_cost += std::min({full, rows, pairs});
     }
-    // The svec form for blocks of order 5–8 when its dense products, (s² + sT)·T multiply–adds
+    // The svec form for blocks of order 4–8 when its dense products, (s² + sT)·T multiply–adds
     // with s = n(n+1)/2 and T terms, cost at most 3 times the sparse routes' count: the routes'
     // loops over scattered entries take about 6 instructions per multiply–add, the dense
     // products 1–2.  (The count leaves out A(M) and A*(c), s·T against the terms' nonzeros, six
-    // or more times per iteration: small next to the Schur entries for the blocks chosen.)  Measured (callgrind, whole benchmark run): 6×6 and 8×8 blocks −10 %
-    // instructions; 4×4 blocks no gain (−1 % on 64 blocks, +3 % on tdt-backward-box-1024), where
-    // Eigen's product overhead is as large as the arithmetic saved.
+    // or more times per iteration: small next to the Schur entries for the blocks chosen.)
+    // Measured with callgrind over whole benchmark runs in docs/sdp.md.
     const double sv = n * (n + 1) / 2, nt = static_cast<double>(b.terms.size());
-    if (b.n >= 5 && b.n <= 8 && !b.terms.empty() && (sv * sv + sv * nt) * nt <= 3 * sparse_cost) {
+    if (b.n >= 4 && b.n <= 8 && !b.terms.empty() && (sv * sv + sv * nt) * nt <= 3 * sparse_cost) {
       b.svec = true;
       const int dim = b.n * (b.n + 1) / 2;
       b.svec_terms = Mat::Zero(dim, static_cast<Eigen::Index>(b.terms.size()));
@@ -511,7 +553,6 @@ void Solver::setup() {
           b.svec_terms(svec_index(b.n, i, j), static_cast<Eigen::Index>(t)) += (i == j ? 1.0 : std::sqrt(2.0)) * term.value[e];
         }
       }
-      b.svec_work.resize(dim);
       svec_rows = std::max<Eigen::Index>(svec_rows, dim);
       svec_cols = std::max<Eigen::Index>(svec_cols, b.svec_terms.cols());
     }
@@ -766,29 +807,41 @@ void Solver::assemble_psd(PsdBlock& b, Sink&& sink) {
     //   K[(ij),(kl)] = cᵢⱼ cₖₗ (Wᵢₖ Wⱼₗ + Wᵢₗ Wⱼₖ)/2, c = 1 on the diagonal and √2 off it,
     // from the symmetric part of W (R Rᵀ is symmetric only up to rounding).
     const int n = b.n;
-    const Eigen::Index dim = b.svec_terms.rows(), nt = b.svec_terms.cols();
-    auto kron = kron_.topLeftCorner(dim, dim);
     b.work = 0.5 * (b.W + b.W.transpose());  // b.work is this function's scratch, as below
     const Mat& w = b.work;
-    const double root2 = std::sqrt(2.0);
-    for (int j = 0, p = 0; j < n; ++j)
-      for (int i = j; i < n; ++i, ++p) {
-        const double cij = 0.5 * (i == j ? 1.0 : root2);
-        int q = p;  // from (k, l) = (i, j) on: the upper triangle of K, mirrored
-        for (int l = j; l < n; ++l)
-          for (int k = (l == j ? i : l); k < n; ++k, ++q) {
-            const double c = cij * (k == l ? 1.0 : root2);
-            kron(p, q) = kron(q, p) = c * (w(i, k) * w(j, l) + w(i, l) * w(j, k));
-          }
+    with_svec_rows(n, [&](auto rows) {
+      constexpr int S = decltype(rows)::value;
+      const auto terms = svec_columns<S>(b);
+      const Eigen::Index dim = terms.rows(), nt = terms.cols();
+      Eigen::Map<Eigen::Matrix<double, S, S>> kron(kron_.data(), dim, dim);  // kron_: at least dim²
+      const double root2 = std::sqrt(2.0);
+      for (int j = 0, p = 0; j < n; ++j)
+        for (int i = j; i < n; ++i, ++p) {
+          const double cij = 0.5 * (i == j ? 1.0 : root2);
+          int q = p;  // from (k, l) = (i, j) on: the upper triangle of K, mirrored
+          for (int l = j; l < n; ++l)
+            for (int k = (l == j ? i : l); k < n; ++k, ++q) {
+              const double c = cij * (k == l ? 1.0 : root2);
+              kron(p, q) = kron(q, p) = c * (w(i, k) * w(j, l) + w(i, l) * w(j, k));
+            }
+        }
+      // K F̃, then ⟨F̃ₐ, K F̃_c⟩ for a ≤ c: by GEMM for orders 7–8, column by column with the
+      // length fixed below (where Eigen's dynamic-size GEMM cost as many instructions as the
+      // sparse routes: 4×4 blocks).
+      Eigen::Map<Eigen::Matrix<double, S, Eigen::Dynamic>> kron_terms(kron_terms_.data(), dim, nt);
+      if constexpr (S == Eigen::Dynamic) {
+        auto local = local_schur_.topLeftCorner(nt, nt);
+        kron_terms.noalias() = kron * terms;
+        local.noalias() = terms.transpose() * kron_terms;
+        for (Eigen::Index c = 0; c < nt; ++c)
+          for (Eigen::Index a = 0; a <= c; ++a) sink(static_cast<std::size_t>(a), static_cast<std::size_t>(c), local(a, c));
+      } else {
+        for (Eigen::Index t = 0; t < nt; ++t) kron_terms.col(t).noalias() = kron.lazyProduct(terms.col(t));
+        for (Eigen::Index c = 0; c < nt; ++c)
+          for (Eigen::Index a = 0; a <= c; ++a)
+            sink(static_cast<std::size_t>(a), static_cast<std::size_t>(c), terms.col(a).dot(kron_terms.col(c)));
       }
-    // Eigen's GEMM.  Tried and slower in wall time: coefficient-wise lazyProduct and
-    // hand-written column updates that skip F̃'s zeros.
-    auto kron_terms = kron_terms_.topLeftCorner(dim, nt);
-    auto local = local_schur_.topLeftCorner(nt, nt);
-    kron_terms.noalias() = kron * b.svec_terms;
-    local.noalias() = b.svec_terms.transpose() * kron_terms;
-    for (Eigen::Index a = 0; a < nt; ++a)
-      for (Eigen::Index c = a; c < nt; ++c) sink(static_cast<std::size_t>(a), static_cast<std::size_t>(c), local(a, c));
+    });
     return;
   }
   b.work.setZero(b.n, b.n);
