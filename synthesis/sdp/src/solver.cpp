@@ -137,7 +137,7 @@ int svec_index(int n, int i, int j) { return j * n - j * (j - 1) / 2 + (i - j); 
 // and GEMV, for orders 7 and 8 (fewer instructions there: 698 M against 791 M for the 64-block
 // 8×8 benchmark) and in Debug builds (the sanitizer run), which instantiate that one alone.
 template <class F>
-void with_svec_rows(int n, F&& f) {
+void with_svec_rows([[maybe_unused]] int n, F&& f) {  // unused in Debug builds
 #ifdef NDEBUG
   switch (n) {
     case 4: return f(std::integral_constant<int, 10>{});
