@@ -105,6 +105,7 @@ struct PsdBlock {
   // loops over scattered entries.
   bool svec = false;
   Mat svec_terms;  // F̃
+  Vec svec_work;  // svec(M) in term_dots, F̃ c in add_terms for orders 7–8 (see svec_vector)
   Vec term_values, term_coefs;  // per term: ⟨F_t, M⟩ of term_dots, the coefficients of add_terms
   Mat Y, Z, Ly, Lz, R, Rt, W, rd, rdt, F0t, Qz, Qt, dYt, dZt, dY, dZ, G, Yp, Zp, work, corr;
   Mat saved_dY, saved_dZ;  // a direction kept while another is tried
@@ -148,18 +149,18 @@ void with_svec_rows([[maybe_unused]] int n, F&& f) {  // unused in Debug builds
 #endif
   f(std::integral_constant<int, Eigen::Dynamic>{});
 }
-template <int S>
-using SvecVector = Eigen::Matrix<double, S, 1>;
-template <int S>
-SvecVector<S> svec_zero(Eigen::Index dim) {
-  if constexpr (S == Eigen::Dynamic) return SvecVector<S>::Zero(dim);
-  else return SvecVector<S>::Zero();
-}
 // F̃ of the block, its row count fixed at compile time where S is.
 template <int S>
 auto svec_columns(const PsdBlock& b) {
   return Eigen::Map<const Eigen::Matrix<double, S, Eigen::Dynamic>>(b.svec_terms.data(), b.svec_terms.rows(),
                                                                      b.svec_terms.cols());
+}
+// A svec work vector: on the stack for a fixed S (a view of b.svec_work executed 6 % more
+// instructions on tdt-backward-box-1024), the block's buffer otherwise, so no call allocates.
+template <int S>
+auto svec_vector(PsdBlock& b) {
+  if constexpr (S == Eigen::Dynamic) return Eigen::Map<Vec>(b.svec_work.data(), b.svec_work.size());
+  else return Eigen::Matrix<double, S, 1>();
 }
 
 // b.term_values[t] = ⟨F_t, M⟩ for every term of the block, both triangles of M read (as dot_term).
@@ -172,7 +173,7 @@ void term_dots(PsdBlock& b, const Mat& M) {
   with_svec_rows(b.n, [&](auto rows) {
     constexpr int S = decltype(rows)::value;
     const double r = std::sqrt(0.5);
-    SvecVector<S> v = svec_zero<S>(b.svec_terms.rows());
+    auto v = svec_vector<S>(b);
     for (int j = 0, k = 0; j < b.n; ++j) {
       v[k++] = M(j, j);
       for (int i = j + 1; i < b.n; ++i) v[k++] = r * (M(i, j) + M(j, i));
@@ -202,11 +203,14 @@ void add_terms(PsdBlock& b, Mat& M) {
     constexpr int S = decltype(rows)::value;
     const double r = std::sqrt(0.5);
     const auto terms = svec_columns<S>(b);
-    SvecVector<S> v = svec_zero<S>(terms.rows());
-    if constexpr (S == Eigen::Dynamic) v.noalias() = terms * b.term_coefs;
-    else
+    auto v = svec_vector<S>(b);
+    if constexpr (S == Eigen::Dynamic) {
+      v.noalias() = terms * b.term_coefs;
+    } else {
+      v.setZero();
       for (Eigen::Index t = 0; t < terms.cols(); ++t)
         if (const double c = b.term_coefs[t]; c != 0.0) v += c * terms.col(t);
+    }
     for (int j = 0, k = 0; j < b.n; ++j) {
       M(j, j) += v[k++];
       for (int i = j + 1; i < b.n; ++i, ++k) {
@@ -544,6 +548,7 @@ void Solver::setup() {
     if (b.n >= 4 && b.n <= 8 && !b.terms.empty() && (sv * sv + sv * nt) * nt <= 3 * sparse_cost) {
       b.svec = true;
       const int dim = b.n * (b.n + 1) / 2;
+      b.svec_work.resize(dim);
       b.svec_terms = Mat::Zero(dim, static_cast<Eigen::Index>(b.terms.size()));
       for (std::size_t t = 0; t < b.terms.size(); ++t) {
         const Term& term = b.terms[t];
