@@ -85,11 +85,16 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-// One Fᵢ restricted to one PSD block, both triangles listed.
+// One Fᵢ restricted to one PSD block, both triangles listed; and its upper triangle alone, one
+// entry per pair (i ≤ j), for the Schur routes: ⟨F, P⟩ = Σ upper_dot·Pᵢⱼ for a symmetric P, and
+// (W F W)ᵢⱼ = Σ upper_half·(Wᵢₖ Wₗⱼ + Wᵢₗ Wₖⱼ) over its entries (k, l): half the products and a
+// quarter of the loop trips of summing over both triangles.
 struct Term {
   int var = 0;  // 0..m-1, or m for F₀
   std::vector<int> row, col;
   std::vector<double> value;
+  std::vector<int> upper_row, upper_col;
+  std::vector<double> upper_dot, upper_half;  // Fᵢⱼ times (1, 2) and (½, 1) on and off the diagonal
   enum class Route { full, rows, pairs } route = Route::pairs;  // how its Schur row is formed
   std::vector<int> positions;  // sparse Schur: position of (var, other.var) for later terms
 };
@@ -437,6 +442,7 @@ class Solver {
   // Scratch of the svec Schur assembly (W ⊛ W, K F̃, F̃ᵀK F̃), shared by the blocks and sized in
   // setup for the largest, so that mixed orders allocate nothing per iteration.
   Mat kron_, kron_terms_, local_schur_;
+  Vec pair_sums_;  // the pairs route's ⟨Fₐ, W Fc W⟩ for every c of one a
 
   Vec x_, dx_, rp_, u_, q_, p_, rhs_, saved_dx_;
   double saved_dtau_ = 0, saved_dkappa_ = 0;
@@ -498,16 +504,30 @@ void Solver::setup() {
     const Entry &a = problem_.entries[i], &c = problem_.entries[j];
     return std::make_tuple(a.block, var_of(a), a.col, a.row) < std::make_tuple(c.block, var_of(c), c.col, c.row);
   });
-  for (std::size_t i : order) {
-    const Entry& e = problem_.entries[i];
-    auto& terms = by_var[static_cast<std::size_t>(block_index_[static_cast<std::size_t>(e.block)])];
-    if (terms.empty() || terms.back().var != var_of(e)) {
-      terms.push_back(Term{});
-      terms.back().var = var_of(e);
+  // One term per run of equal (block, variable), its vectors sized once (thousands of small
+  // blocks make this loop a visible part of a solve).
+  for (std::size_t begin = 0, end = 0; begin < order.size(); begin = end) {
+    const Entry& first = problem_.entries[order[begin]];
+    std::size_t diagonal = 0;
+    for (end = begin; end < order.size(); ++end) {
+      const Entry& e = problem_.entries[order[end]];
+      if (e.block != first.block || var_of(e) != var_of(first)) break;
+      diagonal += e.row == e.col;
     }
-    Term& t = terms.back();
-    t.row.push_back(e.row), t.col.push_back(e.col), t.value.push_back(e.value);
-    if (e.row != e.col) t.row.push_back(e.col), t.col.push_back(e.row), t.value.push_back(e.value);
+    auto& terms = by_var[static_cast<std::size_t>(block_index_[static_cast<std::size_t>(first.block)])];
+    Term& t = terms.emplace_back();
+    t.var = var_of(first);
+    const std::size_t upper = end - begin, both = 2 * upper - diagonal;
+    t.row.reserve(both), t.col.reserve(both), t.value.reserve(both);
+    t.upper_row.reserve(upper), t.upper_col.reserve(upper), t.upper_dot.reserve(upper), t.upper_half.reserve(upper);
+    for (std::size_t k = begin; k < end; ++k) {
+      const Entry& e = problem_.entries[order[k]];  // row ≤ col (Problem's invariant)
+      t.row.push_back(e.row), t.col.push_back(e.col), t.value.push_back(e.value);
+      if (e.row != e.col) t.row.push_back(e.col), t.col.push_back(e.row), t.value.push_back(e.value);
+      t.upper_row.push_back(e.row), t.upper_col.push_back(e.col);
+      t.upper_dot.push_back(e.row == e.col ? e.value : 2.0 * e.value);
+      t.upper_half.push_back(e.row == e.col ? 0.5 * e.value : e.value);
+    }
   }
   for (auto& row : lp_.rows) std::sort(row.begin(), row.end());
 
@@ -526,13 +546,17 @@ void Solver::setup() {
       return a.value.size() != c.value.size() ? a.value.size() > c.value.size() : a.var < c.var;
     });
     const double n = b.n;
+    // Multiply–adds per term a, with `later` the upper-triangle entries of the terms c ≥ a:
+    // full forms W Fₐ W (n³), rows forms Fₐ W and one length-n dot per later entry, pairs takes
+    // two products per pair of upper entries.
     double later = 0, sparse_cost = 0;
     for (auto it = b.terms.rbegin(); it != b.terms.rend(); ++it) {
       const double nnz = static_cast<double>(it->value.size());
-      later += nnz;
+      const double upper = static_cast<double>(it->upper_dot.size());
+      later += upper;
       const double full = nnz * n + n * n * n + later;
       const double rows = nnz * n + n * later;
-      const double pairs = nnz * later;
+      const double pairs = 2 * upper * later;
       it->route = (pairs <= rows && pairs <= full) ? Term::Route::pairs
                   : (rows <= full)                  ? Term::Route::rows
                                                     : Term::Route::full;
@@ -566,6 +590,9 @@ void Solver::setup() {
         if (b.terms[a].var < m_ && b.terms[c].var < m_)
           pattern.emplace_back(std::min(b.terms[a].var, b.terms[c].var), std::max(b.terms[a].var, b.terms[c].var));
   }
+  std::size_t most_terms = 0;
+  for (const auto& b : psd_) most_terms = std::max(most_terms, b.terms.size());
+  pair_sums_.resize(static_cast<Eigen::Index>(most_terms));
   kron_.resize(svec_rows, svec_rows);
   kron_terms_.resize(svec_rows, svec_cols);
   local_schur_.resize(svec_cols, svec_cols);
@@ -793,7 +820,11 @@ void Solver::scaling() {
       product<N, false, false>(view<N>(b.Ly), V, R);
       for (int j = 0; j < b.n; ++j) R.col(j) /= std::sqrt(b.lambda[j]);
       view<N>(b.Rt) = R.transpose();
-      product<N, false, true>(R, R, view<N>(b.W));
+      // W = R Rᵀ, made exactly symmetric (the product is so only up to rounding): the Schur
+      // routes read one triangle of it and of W Fᵢ W.
+      auto W = view<N>(b.W);
+      product<N, false, true>(R, R, W);
+      W = 0.5 * (W + W.transpose()).eval();
       b.rdt.resize(b.n, b.n);
       rt_x_r<N>(R, view<N>(b.rd), view<N>(b.rdt));  // Rᵀ rd R, for both directions
     });
@@ -809,11 +840,9 @@ template <class Sink>
 void Solver::assemble_psd(PsdBlock& b, Sink&& sink) {
   if (b.svec) {
     // K = W ⊛ W, svec(W A W) = K svec(A) for symmetric A:
-    //   K[(ij),(kl)] = cᵢⱼ cₖₗ (Wᵢₖ Wⱼₗ + Wᵢₗ Wⱼₖ)/2, c = 1 on the diagonal and √2 off it,
-    // from the symmetric part of W (R Rᵀ is symmetric only up to rounding).
+    //   K[(ij),(kl)] = cᵢⱼ cₖₗ (Wᵢₖ Wⱼₗ + Wᵢₗ Wⱼₖ)/2, c = 1 on the diagonal and √2 off it.
     const int n = b.n;
-    b.work = 0.5 * (b.W + b.W.transpose());  // b.work is this function's scratch, as below
-    const Mat& w = b.work;
+    const Mat& w = b.W;
     with_svec_rows(n, [&](auto rows) {
       constexpr int S = decltype(rows)::value;
       const auto terms = svec_columns<S>(b);
@@ -857,20 +886,31 @@ void Solver::assemble_psd(PsdBlock& b, Sink&& sink) {
     auto work = view<N>(b.work);
     auto wfw = view<N>(b.G);
     const std::size_t nt = b.terms.size();
+    // W is symmetric (scaling), so are Fₐ, Fc and W Fₐ W: every route reads upper triangles only.
+    const Eigen::Index n = b.n;
     for (std::size_t a = 0; a < nt; ++a) {
       const Term& ta = b.terms[a];
       if (ta.route == Term::Route::pairs) {
-        for (std::size_t c = a; c < nt; ++c) {
-          const Term& tc = b.terms[c];
-          double s = 0;
-          for (std::size_t e = 0; e < ta.value.size(); ++e) {
-            const int ra = ta.row[e], ca = ta.col[e];
+        // ⟨Fₐ, W Fc W⟩ = Σ over entries (i, j) of Fₐ and (k, l) of Fc of
+        //   dotᵢⱼ · halfₖₗ · (Wᵢₖ Wₗⱼ + Wᵢₗ Wₖⱼ),
+        // entry by entry of Fₐ so that its two columns of W stay in the cache for every c.
+        auto sums = pair_sums_.head(static_cast<Eigen::Index>(nt));
+        sums.setZero();
+        for (std::size_t e = 0; e < ta.upper_dot.size(); ++e) {
+          const double* wi = W.data() + n * ta.upper_row[e];
+          const double* wj = W.data() + n * ta.upper_col[e];
+          for (std::size_t c = a; c < nt; ++c) {
+            const Term& tc = b.terms[c];
+            const int* k = tc.upper_row.data();
+            const int* l = tc.upper_col.data();
+            const double* h = tc.upper_half.data();
             double inner = 0;
-            for (std::size_t f = 0; f < tc.value.size(); ++f) inner += tc.value[f] * W(tc.row[f], ra) * W(ca, tc.col[f]);
-            s += ta.value[e] * inner;
+            for (std::size_t f = 0, nf = tc.upper_half.size(); f < nf; ++f)
+              inner += h[f] * (wi[k[f]] * wj[l[f]] + wi[l[f]] * wj[k[f]]);
+            sums[static_cast<Eigen::Index>(c)] += ta.upper_dot[e] * inner;
           }
-          sink(a, c, s);
         }
+        for (std::size_t c = a; c < nt; ++c) sink(a, c, sums[static_cast<Eigen::Index>(c)]);
         continue;
       }
       // work = Fₐ W
@@ -881,14 +921,15 @@ void Solver::assemble_psd(PsdBlock& b, Sink&& sink) {
         for (std::size_t c = a; c < nt; ++c) {
           const Term& tc = b.terms[c];
           double s = 0;
-          for (std::size_t f = 0; f < tc.value.size(); ++f) s += tc.value[f] * wfw(tc.row[f], tc.col[f]);
+          for (std::size_t f = 0; f < tc.upper_dot.size(); ++f) s += tc.upper_dot[f] * wfw(tc.upper_row[f], tc.upper_col[f]);
           sink(a, c, s);
         }
       } else {
         for (std::size_t c = a; c < nt; ++c) {
           const Term& tc = b.terms[c];
-          double s = 0;
-          for (std::size_t f = 0; f < tc.value.size(); ++f) s += tc.value[f] * W.row(tc.row[f]).dot(work.col(tc.col[f]));
+          double s = 0;  // (W Fₐ W)ₖₗ = W.col(k) · (Fₐ W).col(l)
+          for (std::size_t f = 0; f < tc.upper_dot.size(); ++f)
+            s += tc.upper_dot[f] * W.col(tc.upper_row[f]).dot(work.col(tc.upper_col[f]));
           sink(a, c, s);
         }
       }
