@@ -10,6 +10,9 @@ extern "C" {
 void dgemm_(const char* transa, const char* transb, const int* m, const int* n, const int* k, const double* alpha,
             const double* a, const int* lda, const double* b, const int* ldb, const double* beta, double* c,
             const int* ldc, std::size_t transa_len, std::size_t transb_len);
+void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info, std::size_t uplo_len);
+void dpotrs_(const char* uplo, const int* n, const int* nrhs, const double* a, const int* lda, double* b,
+             const int* ldb, int* info, std::size_t uplo_len);
 void dsyevd_(const char* jobz, const char* uplo, const int* n, double* a, const int* lda, double* w, double* work,
              const int* lwork, int* iwork, const int* liwork, int* info, std::size_t jobz_len,
              std::size_t uplo_len);
@@ -53,6 +56,26 @@ void congruence(ConstMatRef r, ConstMatRef x, MatRef out) {
   Eigen::MatrixXd xrt(x.rows(), r.rows());
   multiply(x, false, r, true, xrt);
   multiply(r, false, xrt, false, out);
+}
+
+bool cholesky(MatRef a) {
+  const int n = as_int(a.rows()), lda = as_int(a.outerStride());
+  if (a.cols() != a.rows()) throw std::invalid_argument("sdp: cholesky of a non-square matrix");
+  if (n == 0) return true;
+  const char uplo = 'L';
+  int info = 0;
+  dpotrf_(&uplo, &n, a.data(), &lda, &info, 1);
+  return info == 0;
+}
+
+void cholesky_solve(ConstMatRef factor, Eigen::Ref<Eigen::VectorXd> b) {
+  const int n = as_int(factor.rows()), lda = as_int(factor.outerStride()), nrhs = 1;
+  if (b.size() != factor.rows()) throw std::invalid_argument("sdp: cholesky_solve with mismatched sizes");
+  if (n == 0) return;
+  const char uplo = 'L';
+  int info = 0;
+  dpotrs_(&uplo, &n, &nrhs, factor.data(), &lda, b.data(), &n, &info, 1);
+  if (info != 0) throw std::invalid_argument("sdp: dpotrs rejected its arguments");
 }
 
 bool symmetric_eigen(ConstMatRef a, Eigen::VectorXd& values, Eigen::MatrixXd& vectors) {

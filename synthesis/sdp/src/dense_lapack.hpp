@@ -26,6 +26,14 @@ void congruence_transposed(ConstMatRef r, ConstMatRef x, MatRef out);
 // out = R X Rᵀ.
 void congruence(ConstMatRef r, ConstMatRef x, MatRef out);
 
+// The Cholesky factor L of the symmetric positive definite A, in place in its lower triangle
+// (dpotrf; the strict upper triangle is left as it was).  False when A is not numerically
+// positive definite.
+bool cholesky(MatRef a);
+
+// Solves L Lᵀ x = b in place, with L from cholesky() (dpotrs).
+void cholesky_solve(ConstMatRef factor, Eigen::Ref<Eigen::VectorXd> b);
+
 // Eigenvalues (ascending) and orthonormal eigenvectors of the symmetric A, lower triangle read
 // (dsyevd: divide and conquer).  False when LAPACK reports failure.
 bool symmetric_eigen(ConstMatRef a, Eigen::VectorXd& values, Eigen::MatrixXd& vectors);

@@ -8,6 +8,8 @@
 
 #include <cholmod.h>
 
+#include "dense_lapack.hpp"
+
 namespace trailercert::sdp::detail {
 
 struct SchurSystem::Cholmod {
@@ -96,7 +98,11 @@ bool SchurSystem::factor() {
   // Try unregularized first, then δ = 1e-15, 1e-13, ... (relative to the unit diagonal).
   for (double delta = 0.0; delta <= 1e-3; delta = (delta == 0.0 ? 1e-15 : delta * 100.0)) {
     regularization_ = delta;
-    if (!sparse_) {
+    if (!sparse_ && m_ >= kLapackOrder) {
+      factor_ = scaled_;
+      factor_.diagonal().array() += delta;
+      if (cholesky(factor_)) return true;
+    } else if (!sparse_) {
       Eigen::MatrixXd shifted = scaled_;
       shifted.diagonal().array() += delta;
       llt_.compute(shifted);
@@ -148,7 +154,8 @@ void SchurSystem::multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
 void SchurSystem::solve_once(Eigen::VectorXd& b) const {
   b = b.cwiseProduct(equilibration_);
   if (!sparse_) {
-    llt_.solveInPlace(b);
+    if (m_ >= kLapackOrder) cholesky_solve(factor_, b);
+    else llt_.solveInPlace(b);
     b = b.cwiseProduct(equilibration_);
     return;
   }

@@ -1,5 +1,5 @@
 // Internal: the Schur complement system M dx = r of the interior-point method, factored densely
-// (Eigen LLT) or sparsely (CHOLMOD), with diagonal regularization when it is not numerically
+// (Eigen LLT below kLapackOrder rows, LAPACK dpotrf from there on) or sparsely (CHOLMOD), with diagonal regularization when it is not numerically
 // positive definite and iterative refinement against the unregularized matrix.
 #pragma once
 
@@ -45,7 +45,8 @@ class SchurSystem {
   double regularization_ = 0.0;
   Eigen::MatrixXd dense_, scaled_;
   Eigen::VectorXd equilibration_;  // D^{-1/2}
-  Eigen::LLT<Eigen::MatrixXd> llt_;
+  Eigen::LLT<Eigen::MatrixXd> llt_;  // dense, below kLapackOrder
+  Eigen::MatrixXd factor_;  // dense from kLapackOrder on: L in the lower triangle (LAPACK)
   // sparse: upper-triangular CSC
   std::vector<int> colptr_, rowind_;
   std::vector<double> values_;

@@ -76,7 +76,7 @@ std::string Info::FullReport() const {
   s << std::defaultfloat << std::setprecision(4) << "\n  iterations        " << iterations << "\n"
     << "  seconds           " << seconds << " (Schur " << schur_seconds << ", factor " << factor_seconds
     << ", steps " << step_seconds << ")\n"
-    << "  Schur complement  " << (sparse_schur ? "sparse (CHOLMOD)" : "dense (Eigen LLT)") << "\n";
+    << "  Schur complement  " << (sparse_schur ? "sparse (CHOLMOD)" : "dense (Cholesky)") << "\n";
   return s.str();
 }
 
