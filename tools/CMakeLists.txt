@@ -28,3 +28,36 @@ target_link_libraries(trailercert-sdp PRIVATE trailercert::sdp CLI11::CLI11 nloh
 target_compile_definitions(trailercert-sdp PRIVATE TRAILERCERT_VERSION="${PROJECT_VERSION}")
 trailercert_use_build_flags(trailercert-sdp)
 install(TARGETS trailercert-sdp EXPORT trailercertTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# Start-up of the standalone solver: it is timed whole-process against CSDP and SDPA, and most
+# SDPLIB files solve in a few milliseconds, so loading and relocating CHOLMOD's chain of shared
+# libraries (cholmod, amd, camd, colamd, ccolamd, suitesparseconfig, libgomp) and libstdc++ was
+# a fifth of such a run.  Where Debian ships the archives (libsuitesparse-dev, GCC's libgomp.a),
+# they are linked in statically; --as-needed then drops the shared CHOLMOD the solver library
+# names.  METIS (no archive in Debian), BLAS and LAPACK stay shared, as for the peers.  The
+# library target trailercert::sdp itself, and so find_package users, link as before.
+option(TRAILERCERT_STATIC_SDP_TOOL "Link trailercert-sdp statically against SuiteSparse, libgomp and the C++ runtime" ON)
+if(TRAILERCERT_STATIC_SDP_TOOL AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT TRAILERCERT_SANITIZE)
+  set(static_found TRUE)
+  set(static_archives "")
+  foreach(name cholmod amd colamd camd ccolamd suitesparseconfig)
+    find_library(TRAILERCERT_${name}_ARCHIVE lib${name}.a)
+    if(NOT TRAILERCERT_${name}_ARCHIVE)
+      set(static_found FALSE)
+    endif()
+    list(APPEND static_archives "${TRAILERCERT_${name}_ARCHIVE}")
+  endforeach()
+  find_library(TRAILERCERT_METIS_LIBRARY NAMES metis libmetis.so.5)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libgomp.a
+                  OUTPUT_VARIABLE gomp_archive OUTPUT_STRIP_TRAILING_WHITESPACE)
+  find_package(Threads)
+  if(static_found AND TRAILERCERT_METIS_LIBRARY AND IS_ABSOLUTE "${gomp_archive}" AND EXISTS "${gomp_archive}"
+     AND Threads_FOUND)
+    target_link_libraries(trailercert-sdp PRIVATE ${static_archives} ${TRAILERCERT_METIS_LIBRARY} LAPACK::LAPACK
+                          BLAS::BLAS "${gomp_archive}" Threads::Threads ${CMAKE_DL_LIBS})
+    target_link_options(trailercert-sdp PRIVATE -static-libstdc++ -static-libgcc LINKER:--as-needed)
+    message(STATUS "trailercert-sdp: SuiteSparse, libgomp and libstdc++ linked statically")
+  else()
+    message(STATUS "trailercert-sdp: static SuiteSparse or libgomp not found, linked against the shared libraries")
+  endif()
+endif()

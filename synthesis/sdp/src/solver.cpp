@@ -917,7 +917,7 @@ void Solver::assemble_psd(PsdBlock& b, Sink&& sink) {
       work.setZero();
       for (std::size_t e = 0; e < ta.value.size(); ++e) work.row(ta.row[e]) += ta.value[e] * W.row(ta.col[e]);
       if (ta.route == Term::Route::full) {
-        wfw.noalias() = small_product<N>(W, work);  // W Fₐ W
+        product<N, false, false>(W, work, wfw);  // W Fₐ W (BLAS for large blocks)
         for (std::size_t c = a; c < nt; ++c) {
           const Term& tc = b.terms[c];
           double s = 0;
