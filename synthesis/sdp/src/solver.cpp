@@ -85,16 +85,16 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-// One Fᵢ restricted to one PSD block, both triangles listed; and its upper triangle alone, one
-// entry per pair (i ≤ j), for the Schur routes: ⟨F, P⟩ = Σ upper_dot·Pᵢⱼ for a symmetric P, and
-// (W F W)ᵢⱼ = Σ upper_half·(Wᵢₖ Wₗⱼ + Wᵢₗ Wₖⱼ) over its entries (k, l): half the products and a
-// quarter of the loop trips of summing over both triangles.
+// One Fᵢ restricted to one PSD block: its upper triangle, one entry per pair row ≤ col.  The
+// Schur routes use ⟨F, P⟩ = Σ weight·Pᵢⱼ for a symmetric P (weight: the value, twice off the
+// diagonal) and (W F W)ᵢⱼ = Σ half·(Wᵢₖ Wₗⱼ + Wᵢₗ Wₖⱼ) over the entries (k, l): half the
+// products and a quarter of the loop trips of summing over both triangles.
 struct Term {
   int var = 0;  // 0..m-1, or m for F₀
   std::vector<int> row, col;
-  std::vector<double> value;
-  std::vector<int> upper_row, upper_col;
-  std::vector<double> upper_dot, upper_half;  // Fᵢⱼ times (1, 2) and (½, 1) on and off the diagonal
+  std::vector<double> value, half;  // half: the value, halved on the diagonal
+  int nonzeros = 0;  // in both triangles
+  double weight(std::size_t e) const { return row[e] == col[e] ? value[e] : 2.0 * value[e]; }
   enum class Route { full, rows, pairs } route = Route::pairs;  // how its Schur row is formed
   std::vector<int> positions;  // sparse Schur: position of (var, other.var) for later terms
 };
@@ -125,14 +125,24 @@ struct LpBlock {
   Vec y, z, rd, dyt, dzt, dy, dz, g, r, lambda, yp, zp, corr, saved_dy, saved_dz;
 };
 
+// ⟨F, M⟩, both triangles of M read (M need not be symmetric).
 double dot_term(const Term& t, const Mat& M) {
   double s = 0;
-  for (std::size_t e = 0; e < t.value.size(); ++e) s += t.value[e] * M(t.row[e], t.col[e]);
+  for (std::size_t e = 0; e < t.value.size(); ++e) {
+    const int i = t.row[e], j = t.col[e];
+    s += t.value[e] * (i == j ? M(i, i) : M(i, j) + M(j, i));
+  }
   return s;
 }
 
+// M += scale·F, both triangles.
 void add_term(const Term& t, double scale, Mat& M) {
-  for (std::size_t e = 0; e < t.value.size(); ++e) M(t.row[e], t.col[e]) += scale * t.value[e];
+  for (std::size_t e = 0; e < t.value.size(); ++e) {
+    const int i = t.row[e], j = t.col[e];
+    const double v = scale * t.value[e];
+    M(i, j) += v;
+    if (i != j) M(j, i) += v;
+  }
 }
 
 // svec index of (i, j), i ≥ j, in an n×n block: the lower triangle column by column.
@@ -517,16 +527,13 @@ void Solver::setup() {
     auto& terms = by_var[static_cast<std::size_t>(block_index_[static_cast<std::size_t>(first.block)])];
     Term& t = terms.emplace_back();
     t.var = var_of(first);
-    const std::size_t upper = end - begin, both = 2 * upper - diagonal;
-    t.row.reserve(both), t.col.reserve(both), t.value.reserve(both);
-    t.upper_row.reserve(upper), t.upper_col.reserve(upper), t.upper_dot.reserve(upper), t.upper_half.reserve(upper);
+    const std::size_t upper = end - begin;
+    t.nonzeros = static_cast<int>(2 * upper - diagonal);
+    t.row.reserve(upper), t.col.reserve(upper), t.value.reserve(upper), t.half.reserve(upper);
     for (std::size_t k = begin; k < end; ++k) {
       const Entry& e = problem_.entries[order[k]];  // row ≤ col (Problem's invariant)
       t.row.push_back(e.row), t.col.push_back(e.col), t.value.push_back(e.value);
-      if (e.row != e.col) t.row.push_back(e.col), t.col.push_back(e.row), t.value.push_back(e.value);
-      t.upper_row.push_back(e.row), t.upper_col.push_back(e.col);
-      t.upper_dot.push_back(e.row == e.col ? e.value : 2.0 * e.value);
-      t.upper_half.push_back(e.row == e.col ? 0.5 * e.value : e.value);
+      t.half.push_back(e.row == e.col ? 0.5 * e.value : e.value);
     }
   }
   for (auto& row : lp_.rows) std::sort(row.begin(), row.end());
@@ -543,7 +550,7 @@ void Solver::setup() {
     // Densest first (as SDPA does): a dense Fᵢ — often F₀ — is then formed once as W Fᵢ W
     // and paired with every sparser term, instead of entering every sparse pair sum.
     std::sort(b.terms.begin(), b.terms.end(), [](const Term& a, const Term& c) {
-      return a.value.size() != c.value.size() ? a.value.size() > c.value.size() : a.var < c.var;
+      return a.nonzeros != c.nonzeros ? a.nonzeros > c.nonzeros : a.var < c.var;
     });
     const double n = b.n;
     // Multiply–adds per term a, with `later` the upper-triangle entries of the terms c ≥ a:
@@ -551,8 +558,8 @@ void Solver::setup() {
     // two products per pair of upper entries.
     double later = 0, sparse_cost = 0;
     for (auto it = b.terms.rbegin(); it != b.terms.rend(); ++it) {
-      const double nnz = static_cast<double>(it->value.size());
-      const double upper = static_cast<double>(it->upper_dot.size());
+      const double nnz = it->nonzeros;
+      const double upper = static_cast<double>(it->value.size());
       later += upper;
       const double full = nnz * n + n * n * n + later;
       const double rows = nnz * n + n * later;
@@ -577,8 +584,7 @@ void Solver::setup() {
       for (std::size_t t = 0; t < b.terms.size(); ++t) {
         const Term& term = b.terms[t];
         for (std::size_t e = 0; e < term.value.size(); ++e) {
-          const int i = term.row[e], j = term.col[e];
-          if (i < j) continue;  // both triangles are listed: the lower one carries the entry
+          const int i = term.col[e], j = term.row[e];  // (i ≥ j): svec runs over the lower triangle
           b.svec_terms(svec_index(b.n, i, j), static_cast<Eigen::Index>(t)) += (i == j ? 1.0 : std::sqrt(2.0)) * term.value[e];
         }
       }
@@ -671,7 +677,7 @@ void Solver::initial_point() {
     norms.clear();
     for (const Term& t : b.terms) {
       double s2 = 0;
-      for (double v : t.value) s2 += v * v;
+      for (std::size_t e = 0; e < t.value.size(); ++e) s2 += t.weight(e) * t.value[e];  // both triangles
       norms.emplace_back(t.var, std::sqrt(s2));
     }
     std::sort(norms.begin(), norms.end());
@@ -892,22 +898,23 @@ void Solver::assemble_psd(PsdBlock& b, Sink&& sink) {
       const Term& ta = b.terms[a];
       if (ta.route == Term::Route::pairs) {
         // ⟨Fₐ, W Fc W⟩ = Σ over entries (i, j) of Fₐ and (k, l) of Fc of
-        //   dotᵢⱼ · halfₖₗ · (Wᵢₖ Wₗⱼ + Wᵢₗ Wₖⱼ),
+        //   weightᵢⱼ · halfₖₗ · (Wᵢₖ Wₗⱼ + Wᵢₗ Wₖⱼ),
         // entry by entry of Fₐ so that its two columns of W stay in the cache for every c.
         auto sums = pair_sums_.head(static_cast<Eigen::Index>(nt));
         sums.setZero();
-        for (std::size_t e = 0; e < ta.upper_dot.size(); ++e) {
-          const double* wi = W.data() + n * ta.upper_row[e];
-          const double* wj = W.data() + n * ta.upper_col[e];
+        for (std::size_t e = 0; e < ta.value.size(); ++e) {
+          const double* wi = W.data() + n * ta.row[e];
+          const double* wj = W.data() + n * ta.col[e];
+          const double wa = ta.weight(e);
           for (std::size_t c = a; c < nt; ++c) {
             const Term& tc = b.terms[c];
-            const int* k = tc.upper_row.data();
-            const int* l = tc.upper_col.data();
-            const double* h = tc.upper_half.data();
+            const int* k = tc.row.data();
+            const int* l = tc.col.data();
+            const double* h = tc.half.data();
             double inner = 0;
-            for (std::size_t f = 0, nf = tc.upper_half.size(); f < nf; ++f)
+            for (std::size_t f = 0, nf = tc.half.size(); f < nf; ++f)
               inner += h[f] * (wi[k[f]] * wj[l[f]] + wi[l[f]] * wj[k[f]]);
-            sums[static_cast<Eigen::Index>(c)] += ta.upper_dot[e] * inner;
+            sums[static_cast<Eigen::Index>(c)] += wa * inner;
           }
         }
         for (std::size_t c = a; c < nt; ++c) sink(a, c, sums[static_cast<Eigen::Index>(c)]);
@@ -915,21 +922,25 @@ void Solver::assemble_psd(PsdBlock& b, Sink&& sink) {
       }
       // work = Fₐ W
       work.setZero();
-      for (std::size_t e = 0; e < ta.value.size(); ++e) work.row(ta.row[e]) += ta.value[e] * W.row(ta.col[e]);
+      for (std::size_t e = 0; e < ta.value.size(); ++e) {
+        const int i = ta.row[e], j = ta.col[e];
+        work.row(i) += ta.value[e] * W.row(j);
+        if (i != j) work.row(j) += ta.value[e] * W.row(i);
+      }
       if (ta.route == Term::Route::full) {
         product<N, false, false>(W, work, wfw);  // W Fₐ W (BLAS for large blocks)
         for (std::size_t c = a; c < nt; ++c) {
           const Term& tc = b.terms[c];
           double s = 0;
-          for (std::size_t f = 0; f < tc.upper_dot.size(); ++f) s += tc.upper_dot[f] * wfw(tc.upper_row[f], tc.upper_col[f]);
+          for (std::size_t f = 0; f < tc.value.size(); ++f) s += tc.weight(f) * wfw(tc.row[f], tc.col[f]);
           sink(a, c, s);
         }
       } else {
         for (std::size_t c = a; c < nt; ++c) {
           const Term& tc = b.terms[c];
           double s = 0;  // (W Fₐ W)ₖₗ = W.col(k) · (Fₐ W).col(l)
-          for (std::size_t f = 0; f < tc.upper_dot.size(); ++f)
-            s += tc.upper_dot[f] * W.col(tc.upper_row[f]).dot(work.col(tc.upper_col[f]));
+          for (std::size_t f = 0; f < tc.value.size(); ++f)
+            s += tc.weight(f) * W.col(tc.row[f]).dot(work.col(tc.col[f]));
           sink(a, c, s);
         }
       }
