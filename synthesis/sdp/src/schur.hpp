@@ -43,7 +43,7 @@ class SchurSystem {
   int m_;
   bool sparse_;
   double regularization_ = 0.0;
-  Eigen::MatrixXd dense_, scaled_;
+  Eigen::MatrixXd dense_;
   Eigen::VectorXd equilibration_;  // D^{-1/2}
   Eigen::LLT<Eigen::MatrixXd> llt_;  // dense, below kLapackOrder
   Eigen::MatrixXd factor_;  // dense from kLapackOrder on: L in the lower triangle (LAPACK)
