@@ -112,7 +112,7 @@ struct PsdBlock {
   Mat svec_terms;  // F̃
   Vec svec_work;  // svec(M) in term_dots, F̃ c in add_terms for orders 7–8 (see svec_vector)
   Vec term_values, term_coefs;  // per term: ⟨F_t, M⟩ of term_dots, the coefficients of add_terms
-  Mat Y, Z, Ly, Lz, R, Rt, W, rd, rdt, F0t, Qz, Qt, dYt, dZt, dY, dZ, G, Yp, Zp, work, corr;
+  Mat Y, Z, Ly, Lz, R, W, rd, rdt, F0t, Qz, Qt, dYt, dZt, dY, dZ, G, Yp, Zp, work, corr;
   Mat saved_dY, saved_dZ;  // a direction kept while another is tried
   Vec lambda;
 };
@@ -435,6 +435,7 @@ class Solver {
   void restore_direction();
   void symmetrize_direction();
   void save_best(double err);
+  void release_workspace();
   void fill_result(Result& r, Status status, const std::string& message);
 
   template <class Sink>
@@ -449,6 +450,7 @@ class Solver {
   std::vector<int> block_index_;  // problem block k -> index in psd_ (or -1 for the LP block)
   LpBlock lp_;
   std::unique_ptr<detail::SchurSystem> schur_;
+  bool sparse_schur_ = false;  // for Info, once schur_ is released
   // Scratch of the svec Schur assembly (W ⊛ W, K F̃, F̃ᵀK F̃), shared by the blocks and sized in
   // setup for the largest, so that mixed orders allocate nothing per iteration.
   Mat kron_, kron_terms_, local_schur_;
@@ -778,7 +780,6 @@ void Solver::residuals() {
 void Solver::scaling() {
   for (auto& b : psd_) {
     b.R.resize(b.n, b.n);
-    b.Rt.resize(b.n, b.n);
     b.W.resize(b.n, b.n);
     with_size(b.n, [&](auto size) {
       constexpr int N = decltype(size)::value;
@@ -825,7 +826,6 @@ void Solver::scaling() {
       auto R = view<N>(b.R);
       product<N, false, false>(view<N>(b.Ly), V, R);
       for (int j = 0; j < b.n; ++j) R.col(j) /= std::sqrt(b.lambda[j]);
-      view<N>(b.Rt) = R.transpose();
       // W = R Rᵀ, made exactly symmetric (the product is so only up to rounding): the Schur
       // routes read one triangle of it and of W Fᵢ W.
       auto W = view<N>(b.W);
@@ -1219,10 +1219,14 @@ bool Solver::take_step(double alpha) {
       if constexpr (N == Eigen::Dynamic) {
         // allFinite: Eigen::LLT lets a NaN pivot through; the small blocks' Cholesky does not.
         if (!b.Yp.allFinite() || !b.Zp.allFinite()) return false;
-        Eigen::LLT<Mat> ly(b.Yp), lz(b.Zp);
+        // Factored in place in the factors' storage (Eigen::LLT<Mat> would hold copies of its
+        // own), the strict upper triangles then cleared: the scaling multiplies whole matrices.
+        b.work = b.Yp;
+        b.G = b.Zp;
+        Eigen::LLT<Eigen::Ref<Mat>> ly(b.work), lz(b.G);
         if (ly.info() != Eigen::Success || lz.info() != Eigen::Success) return false;
-        b.work = ly.matrixL();
-        b.G = lz.matrixL();
+        b.work.triangularView<Eigen::StrictlyUpper>().setZero();
+        b.G.triangularView<Eigen::StrictlyUpper>().setZero();
         return true;
       } else {
         Fixed<N> ly, lz;
@@ -1289,25 +1293,40 @@ void Solver::save_best(double err) {
   best_lpz_ = lp_.z;
 }
 
+// Frees what only the iterations use, so that the result's copies and the DIMACS errors do not
+// add to the peak: the iterate (Y, Z, x, τ), the best one and the certificates' data stay.
+void Solver::release_workspace() {
+  for (auto& b : psd_)
+    for (Mat* m : {&b.F0, &b.Ly, &b.Lz, &b.R, &b.W, &b.rd, &b.rdt, &b.F0t, &b.Qz, &b.Qt, &b.dYt, &b.dZt, &b.dY,
+                   &b.dZ, &b.G, &b.Yp, &b.Zp, &b.work, &b.corr, &b.saved_dY, &b.saved_dZ})
+      m->resize(0, 0);
+  sparse_schur_ = schur_ && schur_->sparse();
+  schur_.reset();
+  kron_.resize(0, 0), kron_terms_.resize(0, 0), local_schur_.resize(0, 0);
+}
+
 void Solver::fill_result(Result& r, Status status, const std::string& message) {
   Info& info = r.info;
   Solution& sol = r.solution;
   const std::size_t nb = problem_.blocks.size();
-  auto unpack = [&](const std::vector<Mat>& psd, const Vec& lp, double scale, std::vector<Mat>& out) {
+  // psd(i): the i-th PSD block's matrix (no copies of the iterate: they would raise the peak).
+  auto unpack = [&](auto&& psd, const Vec& lp, double scale, std::vector<Mat>& out) {
     out.assign(nb, Mat());
     int offset = 0;
     for (std::size_t k = 0; k < nb; ++k) {
       const Block& b = problem_.blocks[k];
       if (b.kind == BlockKind::psd) {
-        out[k] = psd[static_cast<std::size_t>(block_index_[k])] * scale;
+        out[k] = psd(static_cast<std::size_t>(block_index_[k])) * scale;
       } else {
         out[k] = (lp.segment(offset, b.dim) * scale).asDiagonal();
         offset += b.dim;
       }
     }
   };
-  std::vector<Mat> Y(psd_.size()), Z(psd_.size());
-  for (std::size_t k = 0; k < psd_.size(); ++k) Y[k] = psd_[k].Y, Z[k] = psd_[k].Z;
+  auto Y = [&](std::size_t i) -> const Mat& { return psd_[i].Y; };
+  auto Z = [&](std::size_t i) -> const Mat& { return psd_[i].Z; };
+  auto best_Y = [&](std::size_t i) -> const Mat& { return best_Y_[i]; };
+  auto best_Z = [&](std::size_t i) -> const Mat& { return best_Z_[i]; };
   if (status == Status::primal_infeasible) {
     unpack(Y, lp_.y, 1.0 / f0y_, sol.primal_infeasibility_certificate);
     sol.certificate_residual = cert_primal_;
@@ -1320,8 +1339,8 @@ void Solver::fill_result(Result& r, Status status, const std::string& message) {
                         status != Status::dual_infeasible && best_x_.size() == x_.size() && !best_Y_.empty();
   if (use_best || (psd_.empty() && best_x_.size() == x_.size() && status != Status::solved &&
                    status != Status::primal_infeasible && status != Status::dual_infeasible)) {
-    unpack(best_Y_, best_lpy_, 1.0 / best_tau_, sol.Y);
-    unpack(best_Z_, best_lpz_, 1.0 / best_tau_, sol.Z);
+    unpack(best_Y, best_lpy_, 1.0 / best_tau_, sol.Y);
+    unpack(best_Z, best_lpz_, 1.0 / best_tau_, sol.Z);
     sol.x = best_x_ / best_tau_;
   } else {
     unpack(Y, lp_.y, 1.0 / tau_, sol.Y);
@@ -1349,7 +1368,7 @@ void Solver::fill_result(Result& r, Status status, const std::string& message) {
   info.schur_seconds = t_schur_;
   info.factor_seconds = t_factor_;
   info.step_seconds = t_step_;
-  info.sparse_schur = schur_ && schur_->sparse();
+  info.sparse_schur = sparse_schur_;
 }
 
 Result Solver::run() {
@@ -1520,6 +1539,7 @@ Result Solver::run() {
     }
   }
   result.info.iterations = iter;
+  release_workspace();
   fill_result(result, status, message);
   result.info.seconds = seconds_since(start);
   return result;
