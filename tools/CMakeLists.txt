@@ -35,9 +35,13 @@ install(TARGETS trailercert-sdp EXPORT trailercertTargets RUNTIME DESTINATION ${
 # a fifth of such a run.  Where Debian ships the archives (libsuitesparse-dev, GCC's libgomp.a),
 # they are linked in statically; --as-needed then drops the shared CHOLMOD the solver library
 # names.  METIS (no archive in Debian), BLAS and LAPACK stay shared, as for the peers.  The
-# library target trailercert::sdp itself, and so find_package users, link as before.
+# library target trailercert::sdp itself, and so find_package users, link as before.  Only when
+# the solver library is itself static (a shared one would bring its own libstdc++ and CHOLMOD:
+# two C++ runtimes in one process), with GCC, and not under the sanitizers.
 option(TRAILERCERT_STATIC_SDP_TOOL "Link trailercert-sdp statically against SuiteSparse, libgomp and the C++ runtime" ON)
-if(TRAILERCERT_STATIC_SDP_TOOL AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT TRAILERCERT_SANITIZE)
+get_target_property(sdp_library_type trailercert_sdp TYPE)
+if(TRAILERCERT_STATIC_SDP_TOOL AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT TRAILERCERT_SANITIZE
+   AND sdp_library_type STREQUAL "STATIC_LIBRARY")
   set(static_found TRUE)
   set(static_archives "")
   foreach(name cholmod amd colamd camd ccolamd suitesparseconfig)
@@ -57,7 +61,8 @@ if(TRAILERCERT_STATIC_SDP_TOOL AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT 
                           BLAS::BLAS "${gomp_archive}" Threads::Threads ${CMAKE_DL_LIBS})
     target_link_options(trailercert-sdp PRIVATE -static-libstdc++ -static-libgcc LINKER:--as-needed)
     message(STATUS "trailercert-sdp: SuiteSparse, libgomp and libstdc++ linked statically")
+    set_property(GLOBAL PROPERTY TRAILERCERT_SDP_TOOL_STATIC ON)  # tests/cli checks the result
   else()
-    message(STATUS "trailercert-sdp: static SuiteSparse or libgomp not found, linked against the shared libraries")
+    message(STATUS "trailercert-sdp: the SuiteSparse archives, METIS or libgomp.a not found; linked against the shared libraries")
   endif()
 endif()

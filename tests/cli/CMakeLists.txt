@@ -15,4 +15,12 @@ target_compile_definitions(test_cli PRIVATE
 add_test(NAME SdpExecutable.LinksOnlyTheSolver
   COMMAND sh -c "[ -x \"$1\" ] || exit 1; ldd \"$1\" | grep -E 'ipopt|mumps|nlopt|yaml|gmp' && exit 1; nm -C \"$1\" | grep -E 'trailercert::(lmi|lq|ldi|sim|report|check|certificate|lattice|lattices|hybrid|certify)::|trailercert::certify\\(|trailercert::certificate_json|trailercert::InputError|trailercert::VehicleGeometry' && exit 1; \"$1\" --help | grep -q Usage" sh $<TARGET_FILE:trailercert-sdp>)
 set_tests_properties(SdpExecutable.LinksOnlyTheSolver PROPERTIES LABELS "fast;cli")
+# Linked statically (tools/CMakeLists.txt, TRAILERCERT_STATIC_SDP_TOOL): no shared CHOLMOD chain
+# or C++ runtime left to load at start-up.
+get_property(sdp_tool_static GLOBAL PROPERTY TRAILERCERT_SDP_TOOL_STATIC)
+if(sdp_tool_static)
+  add_test(NAME SdpExecutable.LoadsNoSharedSuiteSparseOrCxxRuntime
+    COMMAND sh -c "[ -x \"$1\" ] || exit 1; ldd \"$1\" | grep -E 'cholmod|amd|suitesparse|libstdc|libgomp' && exit 1; exit 0" sh $<TARGET_FILE:trailercert-sdp>)
+  set_tests_properties(SdpExecutable.LoadsNoSharedSuiteSparseOrCxxRuntime PROPERTIES LABELS "cli")
+endif()
 set_property(GLOBAL APPEND PROPERTY TRAILERCERT_FAST_TEST_TARGETS trailercert-sdp)  # see fast_tests

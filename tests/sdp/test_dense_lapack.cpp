@@ -72,5 +72,35 @@ TEST(DenseLapack, SymmetricEigenDecomposes) {
   }
 }
 
+// The dense Schur complement's factorization from kLapackSchurOrder rows on: the factor in the
+// lower triangle (the strict upper one untouched), solves against Eigen's, and false — not a
+// crash — for a matrix that is not positive definite.
+TEST(DenseLapack, CholeskyFactorsSolvesAndRejectsIndefiniteMatrices) {
+  std::mt19937 rng(11);
+  for (Eigen::Index n : {0, 1, 7, 230}) {
+    const MatrixXd g = random_matrix(rng, n, n);
+    const MatrixXd a = g * g.transpose() + MatrixXd::Identity(n, n);
+    MatrixXd factor = a;
+    factor.triangularView<Eigen::StrictlyUpper>().setConstant(42.0);
+    ASSERT_TRUE(cholesky(factor)) << n;
+    for (Eigen::Index j = 0; j < n; ++j)
+      for (Eigen::Index i = 0; i < j; ++i) ASSERT_EQ(factor(i, j), 42.0) << n << ": (" << i << ", " << j << ")";
+    const MatrixXd l = factor.triangularView<Eigen::Lower>();
+    const double scale = 1 + a.lpNorm<Eigen::Infinity>(), order = 1 + static_cast<double>(n);
+    EXPECT_LE((l * l.transpose() - a).lpNorm<Eigen::Infinity>(), 1e-13 * order * scale) << n;
+    VectorXd b = random_matrix(rng, n, 1), x = b;
+    cholesky_solve(factor, x);
+    EXPECT_LE((a * x - b).lpNorm<Eigen::Infinity>(), 1e-12 * order * scale * (1 + x.lpNorm<Eigen::Infinity>())) << n;
+    if (n > 0) {
+      EXPECT_LE((x - a.llt().solve(b)).lpNorm<Eigen::Infinity>(), 1e-10 * (1 + x.lpNorm<Eigen::Infinity>()));
+    }
+  }
+  MatrixXd indefinite = MatrixXd::Identity(70, 70);
+  indefinite(40, 40) = -1e-3;
+  EXPECT_FALSE(cholesky(indefinite));
+  MatrixXd wrong(3, 4);
+  EXPECT_THROW(cholesky(wrong), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace trailercert::sdp::detail

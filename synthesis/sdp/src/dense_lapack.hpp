@@ -1,18 +1,27 @@
-// Dense kernels of the large PSD blocks, through the system's BLAS and LAPACK (OpenBLAS on
-// Debian, as for CSDP and SDPA).  Above a few dozen rows an n×n product or eigendecomposition
-// costs more than everything else of an iteration together, and OpenBLAS runs them with the
-// machine's widest vector instructions, which a portable build of Eigen cannot.  Blocks below
-// kLapackOrder — every block the synthesis LMIs have — stay on Eigen, whose results do not depend
-// on which BLAS the machine has (OpenBLAS rounds differently with the CPU and the thread count).
-// 64, not lower: qap6 (one 37×37 block, no interior) ends at 3e-8 on Eigen but, depending on the
-// thread count, at 7e-6 on OpenBLAS; below 64 the gain is small anyway.
+// Dense kernels of the large PSD blocks and of large dense Schur complements, through the
+// system's BLAS and LAPACK (OpenBLAS on Debian, as for CSDP and SDPA).  Above a few dozen rows an
+// n×n product, eigendecomposition or Cholesky factorization costs more than everything else of an
+// iteration together, and OpenBLAS runs them with the machine's widest vector instructions, which
+// a portable build of Eigen cannot.  Below the thresholds — every block the synthesis LMIs have,
+// and their dense Schur complements — the solver stays on Eigen, whose results do not depend on
+// which BLAS the machine has (OpenBLAS rounds differently with the CPU and the thread count).
 #pragma once
 
 #include <Eigen/Dense>
 
 namespace trailercert::sdp::detail {
 
+// Block order from which the block kernels go to BLAS/LAPACK.  64, not lower: qap6 (one 37×37
+// block, no interior) ends at 3e-8 on Eigen but, depending on the thread count, at 7e-6 on
+// OpenBLAS; below 64 the gain is small anyway.
 inline constexpr Eigen::Index kLapackOrder = 64;
+
+// Rows from which a dense Schur complement is factored by LAPACK.  200: the synthesis LMIs have
+// at most a few dozen free variables per dense system (their large, lattice-wide systems are
+// sparse and go to CHOLMOD from 200 rows on), so they stay on Eigen; SDPLIB's theta2 (498),
+// control4 (231) and qap6 (229) gain 20–35 %, the smaller ones little (the factorization is a
+// small part of their iteration).
+inline constexpr Eigen::Index kLapackSchurOrder = 200;
 
 using ConstMatRef = Eigen::Ref<const Eigen::MatrixXd>;
 using MatRef = Eigen::Ref<Eigen::MatrixXd>;

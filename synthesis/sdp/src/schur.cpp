@@ -96,11 +96,13 @@ bool SchurSystem::factor() {
   equilibration_ = diag.cwiseSqrt().cwiseInverse();
   // The equilibrated matrix is formed afresh for each δ, straight into the factor's storage: a
   // copy kept across the tries would be a third m×m matrix (2 MB for theta2's m = 498).
+  // (An expression, not a matrix: it holds the diagonals by value and dense_, unchanged below,
+  // by reference.)
   const auto equilibrated = equilibration_.asDiagonal() * dense_ * equilibration_.asDiagonal();
   // Try unregularized first, then δ = 1e-15, 1e-13, ... (relative to the unit diagonal).
   for (double delta = 0.0; delta <= 1e-3; delta = (delta == 0.0 ? 1e-15 : delta * 100.0)) {
     regularization_ = delta;
-    if (!sparse_ && m_ >= kLapackOrder) {
+    if (!sparse_ && m_ >= kLapackSchurOrder) {
       factor_ = equilibrated;
       factor_.diagonal().array() += delta;
       if (cholesky(factor_)) return true;
@@ -154,7 +156,7 @@ void SchurSystem::multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
 void SchurSystem::solve_once(Eigen::VectorXd& b) const {
   b = b.cwiseProduct(equilibration_);
   if (!sparse_) {
-    if (m_ >= kLapackOrder) cholesky_solve(factor_, b);
+    if (m_ >= kLapackSchurOrder) cholesky_solve(factor_, b);
     else llt_.solveInPlace(b);
     b = b.cwiseProduct(equilibration_);
     return;

@@ -1,6 +1,7 @@
 // Internal: the Schur complement system M dx = r of the interior-point method, factored densely
-// (Eigen LLT below kLapackOrder rows, LAPACK dpotrf from there on) or sparsely (CHOLMOD), with diagonal regularization when it is not numerically
-// positive definite and iterative refinement against the unregularized matrix.
+// (Eigen's LLT below kLapackSchurOrder rows, LAPACK's dpotrf from there on) or sparsely (CHOLMOD),
+// with diagonal regularization when it is not numerically positive definite and iterative
+// refinement against the unregularized matrix.
 #pragma once
 
 #include <memory>
@@ -45,8 +46,8 @@ class SchurSystem {
   double regularization_ = 0.0;
   Eigen::MatrixXd dense_;
   Eigen::VectorXd equilibration_;  // D^{-1/2}
-  Eigen::LLT<Eigen::MatrixXd> llt_;  // dense, below kLapackOrder
-  Eigen::MatrixXd factor_;  // dense from kLapackOrder on: L in the lower triangle (LAPACK)
+  Eigen::LLT<Eigen::MatrixXd> llt_;  // dense, below kLapackSchurOrder
+  Eigen::MatrixXd factor_;  // dense from kLapackSchurOrder on: L in the lower triangle (LAPACK)
   // sparse: upper-triangular CSC
   std::vector<int> colptr_, rowind_;
   std::vector<double> values_;

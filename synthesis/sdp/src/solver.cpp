@@ -619,6 +619,7 @@ void Solver::setup() {
   else if (settings_.linear_solver == LinearSolver::automatic)
     sparse = m_ >= 200 && double(pattern.size()) < settings_.sparse_density_threshold * full_pairs;
   schur_ = std::make_unique<detail::SchurSystem>(m_, sparse, pattern);
+  sparse_schur_ = schur_->sparse();
   if (schur_->sparse()) {
     for (auto& b : psd_)
       for (std::size_t a = 0; a < b.terms.size(); ++a) {
@@ -830,7 +831,8 @@ void Solver::scaling() {
       // routes read one triangle of it and of W Fᵢ W.
       auto W = view<N>(b.W);
       product<N, false, true>(R, R, W);
-      W = 0.5 * (W + W.transpose()).eval();
+      for (int j = 0; j < b.n; ++j)  // in place: a temporary would be n² per block per iteration
+        for (int i = j + 1; i < b.n; ++i) W(i, j) = W(j, i) = 0.5 * (W(i, j) + W(j, i));
       b.rdt.resize(b.n, b.n);
       rt_x_r<N>(R, view<N>(b.rd), view<N>(b.rdt));  // Rᵀ rd R, for both directions
     });
@@ -1293,14 +1295,14 @@ void Solver::save_best(double err) {
   best_lpz_ = lp_.z;
 }
 
-// Frees what only the iterations use, so that the result's copies and the DIMACS errors do not
-// add to the peak: the iterate (Y, Z, x, τ), the best one and the certificates' data stay.
+// Frees what only the iterations use (21 matrices per block, the Schur complement), so that the
+// result's copies and the DIMACS errors do not add to the peak: the iterate (Y, Z, x, τ), the
+// best one and the certificates' data stay.
 void Solver::release_workspace() {
   for (auto& b : psd_)
     for (Mat* m : {&b.F0, &b.Ly, &b.Lz, &b.R, &b.W, &b.rd, &b.rdt, &b.F0t, &b.Qz, &b.Qt, &b.dYt, &b.dZt, &b.dY,
                    &b.dZ, &b.G, &b.Yp, &b.Zp, &b.work, &b.corr, &b.saved_dY, &b.saved_dZ})
       m->resize(0, 0);
-  sparse_schur_ = schur_ && schur_->sparse();
   schur_.reset();
   kron_.resize(0, 0), kron_terms_.resize(0, 0), local_schur_.resize(0, 0);
 }

@@ -21,8 +21,8 @@
 //
 // Method: homogeneous self-dual embedding, Nesterov–Todd scaling, Mehrotra predictor–corrector,
 // exact step to the boundary of every block, every iterate confirmed by Cholesky; the Schur
-// complement is assembled block by block from the sparse Fᵢ and factored densely (Eigen) or
-// sparsely (CHOLMOD) with regularization and iterative refinement.
+// complement is assembled block by block from the sparse Fᵢ and factored densely (Eigen; LAPACK
+// from 200 rows on) or sparsely (CHOLMOD) with regularization and iterative refinement.
 #pragma once
 
 #include <array>
