@@ -94,20 +94,18 @@ bool SchurSystem::factor() {
   const double largest = diag.cwiseAbs().maxCoeff();
   for (int i = 0; i < m_; ++i) diag[i] = diag[i] > 1e-300 * std::max(largest, 1e-300) ? diag[i] : std::max(largest, 1.0);
   equilibration_ = diag.cwiseSqrt().cwiseInverse();
-  // The equilibrated matrix is formed afresh for each δ, straight into the factor's storage: a
-  // copy kept across the tries would be a third m×m matrix (2 MB for theta2's m = 498).
-  // (An expression, not a matrix: it holds the diagonals by value and dense_, unchanged below,
-  // by reference.)
-  const auto equilibrated = equilibration_.asDiagonal() * dense_ * equilibration_.asDiagonal();
+  // The dense path forms the equilibrated matrix afresh for each δ, straight into the factor's
+  // storage: a copy kept across the tries would be a third m×m matrix (2 MB for theta2's m = 498).
+  const auto d = equilibration_.asDiagonal();
   // Try unregularized first, then δ = 1e-15, 1e-13, ... (relative to the unit diagonal).
   for (double delta = 0.0; delta <= 1e-3; delta = (delta == 0.0 ? 1e-15 : delta * 100.0)) {
     regularization_ = delta;
     if (!sparse_ && m_ >= kLapackSchurOrder) {
-      factor_ = equilibrated;
+      factor_.noalias() = d * dense_ * d;
       factor_.diagonal().array() += delta;
       if (cholesky(factor_)) return true;
     } else if (!sparse_) {
-      llt_.compute(equilibrated + delta * Eigen::MatrixXd::Identity(m_, m_));
+      llt_.compute(d * dense_ * d + delta * Eigen::MatrixXd::Identity(m_, m_));
       if (llt_.info() == Eigen::Success) return true;
     } else {
       auto* x = static_cast<double*>(cholmod_->matrix->x);
