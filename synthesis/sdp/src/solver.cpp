@@ -14,6 +14,8 @@
 #include <tuple>
 #include <type_traits>
 
+#include "block_kernels.hpp"
+#include "block_terms.hpp"
 #include "dense_lapack.hpp"
 #include "schur.hpp"
 #include "small_dense.hpp"
@@ -21,8 +23,8 @@
 
 namespace trailercert::sdp {
 
-using Mat = Eigen::MatrixXd;
-using Vec = Eigen::VectorXd;
+using detail::Mat;
+using detail::Vec;
 
 std::string to_string(Status status) {
   switch (status) {
@@ -85,33 +87,11 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-// One Fᵢ restricted to one PSD block: its upper triangle, one entry per pair row ≤ col.  The
-// Schur routes use ⟨F, P⟩ = Σ weight·Pᵢⱼ for a symmetric P (weight: the value, twice off the
-// diagonal) and (W F W)ᵢⱼ = Σ half·(Wᵢₖ Wₗⱼ + Wᵢₗ Wₖⱼ) over the entries (k, l): half the
-// products and a quarter of the loop trips of summing over both triangles.
-struct Term {
-  int var = 0;  // 0..m-1, or m for F₀
-  std::vector<int> row, col;
-  std::vector<double> value, half;  // half: the value, halved on the diagonal
-  int nonzeros = 0;  // in both triangles
-  double weight(std::size_t e) const { return row[e] == col[e] ? value[e] : 2.0 * value[e]; }
-  enum class Route { full, rows, pairs } route = Route::pairs;  // how its Schur row is formed
-  std::vector<int> positions;  // sparse Schur: position of (var, other.var) for later terms
-};
+using namespace detail;  // the block kernels and terms (block_kernels.hpp, block_terms.hpp)
 
-struct PsdBlock {
-  int n = 0;
-  std::vector<Term> terms;  // densest first (see setup); F₀ is the term with var == m
+// A PSD block's terms (BlockTerms) and its share of the iteration.
+struct PsdBlock : BlockTerms {
   Mat F0;  // F₀ on this block, dense (fixed)
-  // The svec form of a small block's terms (chosen in setup where it is cheaper): column t is
-  // svec(F_t) of terms[t], the lower triangle column by column with off-diagonal entries times √2,
-  // so that ⟨A, B⟩ = svec(A)ᵀ svec(B).  Then A(M) on the block is one product F̃ᵀ svec(M),
-  // Σ cₜ Fₜ is F̃ c, and the block's Schur entries are F̃ᵀ (W ⊛ W) F̃: dense products in place of
-  // loops over scattered entries.
-  bool svec = false;
-  Mat svec_terms;  // F̃
-  Vec svec_work;  // svec(M) in term_dots, F̃ c in add_terms for orders 7–8 (see svec_vector)
-  Vec term_values, term_coefs;  // per term: ⟨F_t, M⟩ of term_dots, the coefficients of add_terms
   Mat Y, Z, Ly, Lz, R, W, rd, rdt, F0t, Qz, Qt, dYt, dZt, dY, dZ, G, Yp, Zp, work, corr;
   Mat saved_dY, saved_dZ;  // a direction kept while another is tried
   Vec lambda;
@@ -124,197 +104,6 @@ struct LpBlock {
   std::vector<std::vector<int>> positions;
   Vec y, z, rd, dyt, dzt, dy, dz, g, r, lambda, yp, zp, corr, saved_dy, saved_dz;
 };
-
-// ⟨F, M⟩, both triangles of M read (M need not be symmetric).
-double dot_term(const Term& t, const Mat& M) {
-  double s = 0;
-  for (std::size_t e = 0; e < t.value.size(); ++e) {
-    const int i = t.row[e], j = t.col[e];
-    s += t.value[e] * (i == j ? M(i, i) : M(i, j) + M(j, i));
-  }
-  return s;
-}
-
-// M += scale·F, both triangles.
-void add_term(const Term& t, double scale, Mat& M) {
-  for (std::size_t e = 0; e < t.value.size(); ++e) {
-    const int i = t.row[e], j = t.col[e];
-    const double v = scale * t.value[e];
-    M(i, j) += v;
-    if (i != j) M(j, i) += v;
-  }
-}
-
-// svec index of (i, j), i ≥ j, in an n×n block: the lower triangle column by column.
-int svec_index(int n, int i, int j) { return j * n - j * (j - 1) / 2 + (i - j); }
-
-// f(integral_constant<S>) with S = n(n+1)/2, the svec length of an n×n block, for orders 4–6,
-// whose svec products run column by column with that length fixed; Dynamic, i.e. Eigen's GEMM
-// and GEMV, for orders 7 and 8 (fewer instructions there: 698 M against 791 M for the 64-block
-// 8×8 benchmark) and in Debug builds (the sanitizer run), which instantiate that one alone.
-template <class F>
-void with_svec_rows([[maybe_unused]] int n, F&& f) {  // unused in Debug builds
-#ifdef NDEBUG
-  switch (n) {
-    case 4: return f(std::integral_constant<int, 10>{});
-    case 5: return f(std::integral_constant<int, 15>{});
-    case 6: return f(std::integral_constant<int, 21>{});
-    default: break;
-  }
-#endif
-  f(std::integral_constant<int, Eigen::Dynamic>{});
-}
-// F̃ of the block, its row count fixed at compile time where S is.
-template <int S>
-auto svec_columns(const PsdBlock& b) {
-  return Eigen::Map<const Eigen::Matrix<double, S, Eigen::Dynamic>>(b.svec_terms.data(), b.svec_terms.rows(),
-                                                                     b.svec_terms.cols());
-}
-// A svec work vector: on the stack for a fixed S (a view of b.svec_work executed 6 % more
-// instructions on tdt-backward-box-1024), the block's buffer otherwise, so no call allocates.
-template <int S>
-auto svec_vector(PsdBlock& b) {
-  if constexpr (S == Eigen::Dynamic) return Eigen::Map<Vec>(b.svec_work.data(), b.svec_work.size());
-  else return Eigen::Matrix<double, S, 1>();
-}
-
-// b.term_values[t] = ⟨F_t, M⟩ for every term of the block, both triangles of M read (as dot_term).
-void term_dots(PsdBlock& b, const Mat& M) {
-  b.term_values.resize(static_cast<Eigen::Index>(b.terms.size()));
-  if (!b.svec) {
-    for (std::size_t t = 0; t < b.terms.size(); ++t) b.term_values[static_cast<Eigen::Index>(t)] = dot_term(b.terms[t], M);
-    return;
-  }
-  with_svec_rows(b.n, [&](auto rows) {
-    constexpr int S = decltype(rows)::value;
-    const double r = std::sqrt(0.5);
-    auto v = svec_vector<S>(b);
-    for (int j = 0, k = 0; j < b.n; ++j) {
-      v[k++] = M(j, j);
-      for (int i = j + 1; i < b.n; ++i) v[k++] = r * (M(i, j) + M(j, i));
-    }
-    const auto terms = svec_columns<S>(b);
-    if constexpr (S == Eigen::Dynamic) b.term_values.noalias() = terms.transpose() * v;
-    else
-      for (Eigen::Index t = 0; t < terms.cols(); ++t) b.term_values[t] = terms.col(t).dot(v);
-  });
-}
-
-// b.term_coefs[t] = coef(terms[t]) for every term of the block.
-template <class F>
-void set_coefs(PsdBlock& b, F&& coef) {
-  b.term_coefs.resize(static_cast<Eigen::Index>(b.terms.size()));
-  for (std::size_t t = 0; t < b.terms.size(); ++t) b.term_coefs[static_cast<Eigen::Index>(t)] = coef(b.terms[t]);
-}
-
-// M += Σₜ b.term_coefs[t] F_t (as add_term, term by term).
-void add_terms(PsdBlock& b, Mat& M) {
-  if (!b.svec) {
-    for (std::size_t t = 0; t < b.terms.size(); ++t)
-      if (const double c = b.term_coefs[static_cast<Eigen::Index>(t)]; c != 0.0) add_term(b.terms[t], c, M);
-    return;
-  }
-  with_svec_rows(b.n, [&](auto rows) {
-    constexpr int S = decltype(rows)::value;
-    const double r = std::sqrt(0.5);
-    const auto terms = svec_columns<S>(b);
-    auto v = svec_vector<S>(b);
-    if constexpr (S == Eigen::Dynamic) {
-      v.noalias() = terms * b.term_coefs;
-    } else {
-      v.setZero();
-      for (Eigen::Index t = 0; t < terms.cols(); ++t)
-        if (const double c = b.term_coefs[t]; c != 0.0) v += c * terms.col(t);
-    }
-    for (int j = 0, k = 0; j < b.n; ++j) {
-      M(j, j) += v[k++];
-      for (int i = j + 1; i < b.n; ++i, ++k) {
-        M(i, j) += r * v[k];
-        M(j, i) += r * v[k];
-      }
-    }
-  });
-}
-
-// Small blocks dominate the LMIs synthesis writes (1,024 blocks of 4×4 is typical): the
-// per-block kernels are instantiated for fixed sizes 1..8, where Eigen unrolls and allocates
-// nothing, and for dynamic sizes above.
-template <int N>
-using Fixed = Eigen::Matrix<double, N, N>;
-template <int N>
-auto view(Mat& M) {
-  if constexpr (N == Eigen::Dynamic) return Eigen::Map<Mat>(M.data(), M.rows(), M.cols());
-  else return Eigen::Map<Fixed<N>>(M.data());
-}
-template <int N>
-auto view(const Mat& M) {
-  if constexpr (N == Eigen::Dynamic) return Eigen::Map<const Mat>(M.data(), M.rows(), M.cols());
-  else return Eigen::Map<const Fixed<N>>(M.data());
-}
-// An uninitialized n×n matrix of type M (fixed or dynamic size).
-template <class M>
-M square(Eigen::Index n) {
-  if constexpr (M::SizeAtCompileTime == Eigen::Dynamic) return M(n, n);
-  else return M();
-}
-
-// A B as an Eigen expression.  Fixed sizes use lazyProduct, the coefficient-wise product: Eigen's
-// default for a fixed-size product switches to its blocked GEMM kernel (packing included) for
-// 8×8, which costs more than the arithmetic of an 8×8 product (10 % of all instructions of the
-// 64-block 8×8 benchmark); up to 7×7 the default already is the coefficient-wise product.
-template <int N, class AM, class BM>
-auto small_product(const AM& A, const BM& B) {
-  if constexpr (N == Eigen::Dynamic) return A * B;
-  else return A.lazyProduct(B);
-}
-// Rᵀ X R and R X Rᵀ into out: Eigen's products (fixed-size for small blocks), BLAS for large ones
-// (dense_lapack.hpp).
-template <int N, class RM, class XM, class OM>
-void rt_x_r(const RM& R, const XM& X, OM&& out) {
-  if constexpr (N == Eigen::Dynamic)
-    if (R.rows() >= detail::kLapackOrder) return detail::congruence_transposed(R, X, out);
-  using M = std::conditional_t<N == Eigen::Dynamic, Mat, Fixed<N>>;
-  M rtx = small_product<N>(R.transpose(), X);  // (Rᵀ X) R: Eigen's own order, and so its rounding
-  out.noalias() = small_product<N>(rtx, R);
-}
-template <int N, class RM, class XM, class OM>
-void r_x_rt(const RM& R, const XM& X, OM&& out) {
-  if constexpr (N == Eigen::Dynamic)
-    if (R.rows() >= detail::kLapackOrder) return detail::congruence(R, X, out);
-  using M = std::conditional_t<N == Eigen::Dynamic, Mat, Fixed<N>>;
-  M rx = small_product<N>(R, X);
-  out.noalias() = small_product<N>(rx, R.transpose());
-}
-// op(A) op(B) into out, likewise.
-// The transposes are template parameters so that each call compiles one Eigen product, not four.
-template <int N, bool TA, bool TB, class AM, class BM, class OM>
-void product(const AM& A, const BM& B, OM&& out) {
-  if constexpr (N == Eigen::Dynamic)
-    if (A.rows() >= detail::kLapackOrder) return detail::multiply(A, TA, B, TB, out);
-  if constexpr (TA && TB) out.noalias() = small_product<N>(A.transpose(), B.transpose());
-  else if constexpr (TA) out.noalias() = small_product<N>(A.transpose(), B);
-  else if constexpr (TB) out.noalias() = small_product<N>(A, B.transpose());
-  else out.noalias() = small_product<N>(A, B);
-}
-
-// Debug builds (the sanitizer run) instantiate sizes 1 and 2 only — their special cases — so
-// that the unoptimized, instrumented object stays small; Release instantiates all eight.
-template <class F>
-decltype(auto) with_size(Eigen::Index n, F&& f) {
-  switch (n) {
-    case 1: return f(std::integral_constant<int, 1>{});
-    case 2: return f(std::integral_constant<int, 2>{});
-#ifdef NDEBUG
-    case 3: return f(std::integral_constant<int, 3>{});
-    case 4: return f(std::integral_constant<int, 4>{});
-    case 5: return f(std::integral_constant<int, 5>{});
-    case 6: return f(std::integral_constant<int, 6>{});
-    case 7: return f(std::integral_constant<int, 7>{});
-    case 8: return f(std::integral_constant<int, 8>{});
-#endif
-    default: return f(std::integral_constant<int, Eigen::Dynamic>{});
-  }
-}
 
 // Largest α with L Lᵀ + α Δ ⪰ 0, from the eigenvalues of L⁻¹ Δ L⁻ᵀ (∞ when Δ ⪰ 0).  The
 // Cholesky factor of the iterate itself is used, not the scaled point, so that the step is exact
@@ -438,9 +227,6 @@ class Solver {
   void release_workspace();
   void fill_result(Result& r, Status status, const std::string& message);
 
-  template <class Sink>
-  void assemble_psd(PsdBlock& b, Sink&& sink);
-
   const Problem& problem_;
   const Settings& settings_;
   std::ostream* log_;
@@ -451,10 +237,7 @@ class Solver {
   LpBlock lp_;
   std::unique_ptr<detail::SchurSystem> schur_;
   bool sparse_schur_ = false;  // for Info, once schur_ is released
-  // Scratch of the svec Schur assembly (W ⊛ W, K F̃, F̃ᵀK F̃), shared by the blocks and sized in
-  // setup for the largest, so that mixed orders allocate nothing per iteration.
-  Mat kron_, kron_terms_, local_schur_;
-  Vec pair_sums_;  // the pairs route's ⟨Fₐ, W Fc W⟩ for every c of one a
+  detail::BlockSchur block_schur_;  // the blocks' Schur entries, its scratch sized in setup
 
   Vec x_, dx_, rp_, u_, q_, p_, rhs_, saved_dx_;
   double saved_dtau_ = 0, saved_dkappa_ = 0;
@@ -520,90 +303,37 @@ void Solver::setup() {
   // blocks make this loop a visible part of a solve).
   for (std::size_t begin = 0, end = 0; begin < order.size(); begin = end) {
     const Entry& first = problem_.entries[order[begin]];
-    std::size_t diagonal = 0;
     for (end = begin; end < order.size(); ++end) {
       const Entry& e = problem_.entries[order[end]];
       if (e.block != first.block || var_of(e) != var_of(first)) break;
-      diagonal += e.row == e.col;
     }
     auto& terms = by_var[static_cast<std::size_t>(block_index_[static_cast<std::size_t>(first.block)])];
     Term& t = terms.emplace_back();
     t.var = var_of(first);
     const std::size_t upper = end - begin;
-    t.nonzeros = static_cast<int>(2 * upper - diagonal);
     t.row.reserve(upper), t.col.reserve(upper), t.value.reserve(upper), t.half.reserve(upper);
     for (std::size_t k = begin; k < end; ++k) {
-      const Entry& e = problem_.entries[order[k]];  // row ≤ col (Problem's invariant)
-      t.row.push_back(e.row), t.col.push_back(e.col), t.value.push_back(e.value);
-      t.half.push_back(e.row == e.col ? 0.5 * e.value : e.value);
+      const Entry& e = problem_.entries[order[k]];  // row ≤ col, each once (Problem's invariants)
+      t.add_entry(e.row, e.col, e.value);
     }
   }
   for (auto& row : lp_.rows) std::sort(row.begin(), row.end());
 
-  // Route per term: SDPA's three ways of forming ⟨Fⱼ, W Fᵢ W⟩ (Fujisawa–Kojima–Nakata), by cost.
+  // Each block's routes and svec form (BlockTerms::plan), and the Schur complement's pattern.
   std::vector<std::pair<int, int>> pattern;
-  Eigen::Index svec_rows = 0, svec_cols = 0;
   for (std::size_t k = 0; k < psd_.size(); ++k) {
     PsdBlock& b = psd_[k];
     b.terms = std::move(by_var[k]);
     b.F0 = Mat::Zero(b.n, b.n);
     for (const Term& t : b.terms)
       if (t.var == m_) add_term(t, 1.0, b.F0);
-    // Densest first (as SDPA does): a dense Fᵢ — often F₀ — is then formed once as W Fᵢ W
-    // and paired with every sparser term, instead of entering every sparse pair sum.
-    std::sort(b.terms.begin(), b.terms.end(), [](const Term& a, const Term& c) {
-      return a.nonzeros != c.nonzeros ? a.nonzeros > c.nonzeros : a.var < c.var;
-    });
-    const double n = b.n;
-    // Multiply–adds per term a, with `later` the upper-triangle entries of the terms c ≥ a:
-    // full forms W Fₐ W (n³), rows forms Fₐ W and one length-n dot per later entry, pairs takes
-    // two products per pair of upper entries.
-    double later = 0, sparse_cost = 0;
-    for (auto it = b.terms.rbegin(); it != b.terms.rend(); ++it) {
-      const double nnz = it->nonzeros;
-      const double upper = static_cast<double>(it->value.size());
-      later += upper;
-      const double full = nnz * n + n * n * n + later;
-      const double rows = nnz * n + n * later;
-      const double pairs = 2 * upper * later;
-      it->route = (pairs <= rows && pairs <= full) ? Term::Route::pairs
-                  : (rows <= full)                  ? Term::Route::rows
-                                                    : Term::Route::full;
-      sparse_cost += std::min({full, rows, pairs});
-    }
-    // The svec form for blocks of order 4–8 when its dense products, (s² + sT)·T multiply–adds
-    // with s = n(n+1)/2 and T terms, cost at most 3 times the sparse routes' count: the routes'
-    // loops over scattered entries take about 6 instructions per multiply–add, the dense
-    // products 1–2.  (The count leaves out A(M) and A*(c), s·T against the terms' nonzeros, six
-    // or more times per iteration: small next to the Schur entries for the blocks chosen.)
-    // Measured with callgrind over whole benchmark runs in docs/sdp.md.
-    const double sv = n * (n + 1) / 2, nt = static_cast<double>(b.terms.size());
-    if (b.n >= 4 && b.n <= 8 && !b.terms.empty() && (sv * sv + sv * nt) * nt <= 3 * sparse_cost) {
-      b.svec = true;
-      const int dim = b.n * (b.n + 1) / 2;
-      b.svec_work.resize(dim);
-      b.svec_terms = Mat::Zero(dim, static_cast<Eigen::Index>(b.terms.size()));
-      for (std::size_t t = 0; t < b.terms.size(); ++t) {
-        const Term& term = b.terms[t];
-        for (std::size_t e = 0; e < term.value.size(); ++e) {
-          const int i = term.col[e], j = term.row[e];  // (i ≥ j): svec runs over the lower triangle
-          b.svec_terms(svec_index(b.n, i, j), static_cast<Eigen::Index>(t)) += (i == j ? 1.0 : std::sqrt(2.0)) * term.value[e];
-        }
-      }
-      svec_rows = std::max<Eigen::Index>(svec_rows, dim);
-      svec_cols = std::max<Eigen::Index>(svec_cols, b.svec_terms.cols());
-    }
+    b.plan();
+    block_schur_.reserve(b);
     for (std::size_t a = 0; a < b.terms.size(); ++a)
       for (std::size_t c = a; c < b.terms.size(); ++c)
         if (b.terms[a].var < m_ && b.terms[c].var < m_)
           pattern.emplace_back(std::min(b.terms[a].var, b.terms[c].var), std::max(b.terms[a].var, b.terms[c].var));
   }
-  std::size_t most_terms = 0;
-  for (const auto& b : psd_) most_terms = std::max(most_terms, b.terms.size());
-  pair_sums_.resize(static_cast<Eigen::Index>(most_terms));
-  kron_.resize(svec_rows, svec_rows);
-  kron_terms_.resize(svec_rows, svec_cols);
-  local_schur_.resize(svec_cols, svec_cols);
   for (const auto& row : lp_.rows)
     for (std::size_t a = 0; a < row.size(); ++a)
       for (std::size_t c = a; c < row.size(); ++c)
@@ -722,11 +452,11 @@ void Solver::residuals() {
   double rd_norm2 = 0;
   for (auto& b : psd_) {
     b.rd = -b.Z;
-    term_dots(b, b.Y);
+    b.dots(b.Y);
     for (std::size_t k = 0; k < b.terms.size(); ++k)
       (b.terms[k].var < m_ ? rp_[b.terms[k].var] : f0y_) += b.term_values[static_cast<Eigen::Index>(k)];
-    set_coefs(b, [&](const Term& t) { return t.var < m_ ? x_[t.var] : -tau_; });
-    add_terms(b, b.rd);
+    b.set_coefs([&](const Term& t) { return t.var < m_ ? x_[t.var] : -tau_; });
+    b.add(b.rd);
     rd_norm2 += b.rd.squaredNorm();
     yz_ += (b.Y.array() * b.Z.array()).sum();
   }
@@ -841,115 +571,6 @@ void Solver::scaling() {
   lp_.lambda = (lp_.y.array() * lp_.z.array()).sqrt();
 }
 
-// ⟨Fᵢ, W Fⱼ W⟩ for every pair of terms of a block, passed to sink(a, c, value) with a ≤ c.
-// Fixed-size products for blocks up to 8: Eigen's dynamic-size path costs more in overhead than
-// in arithmetic there, and those blocks are the synthesis LMIs' (thousands of 4×4).
-template <class Sink>
-void Solver::assemble_psd(PsdBlock& b, Sink&& sink) {
-  if (b.svec) {
-    // K = W ⊛ W, svec(W A W) = K svec(A) for symmetric A:
-    //   K[(ij),(kl)] = cᵢⱼ cₖₗ (Wᵢₖ Wⱼₗ + Wᵢₗ Wⱼₖ)/2, c = 1 on the diagonal and √2 off it.
-    const int n = b.n;
-    const Mat& w = b.W;
-    with_svec_rows(n, [&](auto rows) {
-      constexpr int S = decltype(rows)::value;
-      const auto terms = svec_columns<S>(b);
-      const Eigen::Index dim = terms.rows(), nt = terms.cols();
-      Eigen::Map<Eigen::Matrix<double, S, S>> kron(kron_.data(), dim, dim);  // kron_: at least dim²
-      const double root2 = std::sqrt(2.0);
-      for (int j = 0, p = 0; j < n; ++j)
-        for (int i = j; i < n; ++i, ++p) {
-          const double cij = 0.5 * (i == j ? 1.0 : root2);
-          int q = p;  // from (k, l) = (i, j) on: the upper triangle of K, mirrored
-          for (int l = j; l < n; ++l)
-            for (int k = (l == j ? i : l); k < n; ++k, ++q) {
-              const double c = cij * (k == l ? 1.0 : root2);
-              kron(p, q) = kron(q, p) = c * (w(i, k) * w(j, l) + w(i, l) * w(j, k));
-            }
-        }
-      // K F̃, then ⟨F̃ₐ, K F̃_c⟩ for a ≤ c: by GEMM for orders 7–8, column by column with the
-      // length fixed below (where Eigen's dynamic-size GEMM cost as many instructions as the
-      // sparse routes: 4×4 blocks).
-      Eigen::Map<Eigen::Matrix<double, S, Eigen::Dynamic>> kron_terms(kron_terms_.data(), dim, nt);
-      if constexpr (S == Eigen::Dynamic) {
-        auto local = local_schur_.topLeftCorner(nt, nt);
-        kron_terms.noalias() = kron * terms;
-        local.noalias() = terms.transpose() * kron_terms;
-        for (Eigen::Index c = 0; c < nt; ++c)
-          for (Eigen::Index a = 0; a <= c; ++a) sink(static_cast<std::size_t>(a), static_cast<std::size_t>(c), local(a, c));
-      } else {
-        for (Eigen::Index t = 0; t < nt; ++t) kron_terms.col(t).noalias() = kron.lazyProduct(terms.col(t));
-        for (Eigen::Index c = 0; c < nt; ++c)
-          for (Eigen::Index a = 0; a <= c; ++a)
-            sink(static_cast<std::size_t>(a), static_cast<std::size_t>(c), terms.col(a).dot(kron_terms.col(c)));
-      }
-    });
-    return;
-  }
-  b.work.setZero(b.n, b.n);
-  b.G.resize(b.n, b.n);
-  with_size(b.n, [&](auto size) {
-    constexpr int N = decltype(size)::value;
-    const auto W = view<N>(b.W);
-    auto work = view<N>(b.work);
-    auto wfw = view<N>(b.G);
-    const std::size_t nt = b.terms.size();
-    // W is symmetric (scaling), so are Fₐ, Fc and W Fₐ W: every route reads upper triangles only.
-    const Eigen::Index n = b.n;
-    for (std::size_t a = 0; a < nt; ++a) {
-      const Term& ta = b.terms[a];
-      if (ta.route == Term::Route::pairs) {
-        // ⟨Fₐ, W Fc W⟩ = Σ over entries (i, j) of Fₐ and (k, l) of Fc of
-        //   weightᵢⱼ · halfₖₗ · (Wᵢₖ Wₗⱼ + Wᵢₗ Wₖⱼ),
-        // entry by entry of Fₐ so that its two columns of W stay in the cache for every c.
-        auto sums = pair_sums_.head(static_cast<Eigen::Index>(nt));
-        sums.setZero();
-        for (std::size_t e = 0; e < ta.value.size(); ++e) {
-          const double* wi = W.data() + n * ta.row[e];
-          const double* wj = W.data() + n * ta.col[e];
-          const double wa = ta.weight(e);
-          for (std::size_t c = a; c < nt; ++c) {
-            const Term& tc = b.terms[c];
-            const int* k = tc.row.data();
-            const int* l = tc.col.data();
-            const double* h = tc.half.data();
-            double inner = 0;
-            for (std::size_t f = 0, nf = tc.half.size(); f < nf; ++f)
-              inner += h[f] * (wi[k[f]] * wj[l[f]] + wi[l[f]] * wj[k[f]]);
-            sums[static_cast<Eigen::Index>(c)] += wa * inner;
-          }
-        }
-        for (std::size_t c = a; c < nt; ++c) sink(a, c, sums[static_cast<Eigen::Index>(c)]);
-        continue;
-      }
-      // work = Fₐ W
-      work.setZero();
-      for (std::size_t e = 0; e < ta.value.size(); ++e) {
-        const int i = ta.row[e], j = ta.col[e];
-        work.row(i) += ta.value[e] * W.row(j);
-        if (i != j) work.row(j) += ta.value[e] * W.row(i);
-      }
-      if (ta.route == Term::Route::full) {
-        product<N, false, false>(W, work, wfw);  // W Fₐ W (BLAS for large blocks)
-        for (std::size_t c = a; c < nt; ++c) {
-          const Term& tc = b.terms[c];
-          double s = 0;
-          for (std::size_t f = 0; f < tc.value.size(); ++f) s += tc.weight(f) * wfw(tc.row[f], tc.col[f]);
-          sink(a, c, s);
-        }
-      } else {
-        for (std::size_t c = a; c < nt; ++c) {
-          const Term& tc = b.terms[c];
-          double s = 0;  // (W Fₐ W)ₖₗ = W.col(k) · (Fₐ W).col(l)
-          for (std::size_t f = 0; f < tc.value.size(); ++f)
-            s += tc.weight(f) * W.col(tc.row[f]).dot(work.col(tc.col[f]));
-          sink(a, c, s);
-        }
-      }
-    }
-  });
-}
-
 void Solver::assemble_schur() {
   const auto t0 = Clock::now();
   schur_->clear();
@@ -958,7 +579,7 @@ void Solver::assemble_schur() {
   double* values = sparse ? schur_->values() : nullptr;
   Mat& dense = schur_->dense();
   for (auto& b : psd_) {
-    assemble_psd(b, [&](std::size_t a, std::size_t c, double v) {
+    block_schur_.assemble(b, b.W, [&](std::size_t a, std::size_t c, double v) {
       const int i = b.terms[a].var, j = b.terms[c].var;
       if (i == m_ || j == m_) {
         u_[i == m_ ? j : i] += v;  // u[m] = g₀ when both are F₀
@@ -1000,10 +621,10 @@ void Solver::prepare_tau_elimination() {
   for (auto& b : psd_) {
     b.work.setZero(b.n, b.n);
     b.Qz.setZero(b.n, b.n);
-    set_coefs(b, [&](const Term& t) { return t.var < m_ ? -v[t.var] : 1.0; });
-    add_terms(b, b.work);  // F₀ − A*(v)
-    set_coefs(b, [&](const Term& t) { return t.var < m_ ? q_[t.var] : -1.0; });
-    add_terms(b, b.Qz);  // Q = A*(q) − F₀
+    b.set_coefs([&](const Term& t) { return t.var < m_ ? -v[t.var] : 1.0; });
+    b.add(b.work);  // F₀ − A*(v)
+    b.set_coefs([&](const Term& t) { return t.var < m_ ? q_[t.var] : -1.0; });
+    b.add(b.Qz);  // Q = A*(q) − F₀
     b.Qt.resize(b.n, b.n);
     b.F0t.resize(b.n, b.n);
     with_size(b.n, [&](auto size) {
@@ -1039,7 +660,7 @@ void Solver::direction(double eta, double rtau) {
       const M scaled = view<N>(b.G) - eta * view<N>(b.rdt);
       r_x_rt<N>(R, scaled, view<N>(b.dY));
     });
-    term_dots(b, b.dY);
+    b.dots(b.dY);
     for (std::size_t k = 0; k < b.terms.size(); ++k)
       if (b.terms[k].var < m_) rhs_[b.terms[k].var] += b.term_values[static_cast<Eigen::Index>(k)];
   }
@@ -1098,8 +719,8 @@ void Solver::first_direction(double eta, double rtau) {
   double f0y = 0;
   for (auto& b : psd_) {
     b.dZ.setZero(b.n, b.n);
-    set_coefs(b, [&](const Term& t) { return t.var < m_ ? p_[t.var] : 0.0; });
-    add_terms(b, b.dZ);
+    b.set_coefs([&](const Term& t) { return t.var < m_ ? p_[t.var] : 0.0; });
+    b.add(b.dZ);
     b.dZt.resize(b.n, b.n);
     with_size(b.n, [&](auto size) {
       constexpr int N = decltype(size)::value;
@@ -1157,8 +778,8 @@ void Solver::finish_direction(bool with_g) {
 void Solver::build_direction(const Vec& dx, double dtau, double eta, bool with_g) {
   for (auto& b : psd_) {
     b.dZ = eta * b.rd;
-    set_coefs(b, [&](const Term& t) { return t.var < m_ ? dx[t.var] : -dtau; });
-    add_terms(b, b.dZ);
+    b.set_coefs([&](const Term& t) { return t.var < m_ ? dx[t.var] : -dtau; });
+    b.add(b.dZ);
     b.dZt.resize(b.n, b.n);
     with_size(b.n, [&](auto size) {
       constexpr int N = decltype(size)::value;
@@ -1177,7 +798,7 @@ void Solver::direction_products(Vec& ay, double& f0y) {
   ay = Vec::Zero(m_);
   f0y = 0;
   for (auto& b : psd_) {
-    term_dots(b, b.dY);
+    b.dots(b.dY);
     for (std::size_t k = 0; k < b.terms.size(); ++k) {
       const double v = b.term_values[static_cast<Eigen::Index>(k)];
       if (b.terms[k].var < m_) ay[b.terms[k].var] += v;
@@ -1304,7 +925,7 @@ void Solver::release_workspace() {
                    &b.dZ, &b.G, &b.Yp, &b.Zp, &b.work, &b.corr, &b.saved_dY, &b.saved_dZ})
       m->resize(0, 0);
   schur_.reset();
-  kron_.resize(0, 0), kron_terms_.resize(0, 0), local_schur_.resize(0, 0);
+  block_schur_.release();
 }
 
 void Solver::fill_result(Result& r, Status status, const std::string& message) {

@@ -1,0 +1,287 @@
+// The Schur routes and the svec form of one PSD block (block_terms.hpp).
+#include "block_terms.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <type_traits>
+
+#include "block_kernels.hpp"
+
+namespace trailercert::sdp::detail {
+
+void Term::add_entry(int r, int c, double v) {
+  row.push_back(r), col.push_back(c), value.push_back(v);
+  half.push_back(r == c ? 0.5 * v : v);
+  nonzeros += r == c ? 1 : 2;
+}
+
+double dot_term(const Term& t, const Mat& M) {
+  double s = 0;
+  for (std::size_t e = 0; e < t.value.size(); ++e) {
+    const int i = t.row[e], j = t.col[e];
+    s += t.value[e] * (i == j ? M(i, i) : M(i, j) + M(j, i));
+  }
+  return s;
+}
+
+void add_term(const Term& t, double scale, Mat& M) {
+  for (std::size_t e = 0; e < t.value.size(); ++e) {
+    const int i = t.row[e], j = t.col[e];
+    const double v = scale * t.value[e];
+    M(i, j) += v;
+    if (i != j) M(j, i) += v;
+  }
+}
+
+namespace {
+
+// f(integral_constant<S>) with S = n(n+1)/2, the svec length of an n×n block, for orders 4–6,
+// whose svec products run column by column with that length fixed; Dynamic, i.e. Eigen's GEMM
+// and GEMV, for orders 7 and 8 (fewer instructions there: 698 M against 791 M for the 64-block
+// 8×8 benchmark) and in Debug builds (the sanitizer run), which instantiate that one alone.
+template <class F>
+void with_svec_rows([[maybe_unused]] int n, F&& f) {  // unused in Debug builds
+#ifdef NDEBUG
+  switch (n) {
+    case 4: return f(std::integral_constant<int, 10>{});
+    case 5: return f(std::integral_constant<int, 15>{});
+    case 6: return f(std::integral_constant<int, 21>{});
+    default: break;
+  }
+#endif
+  f(std::integral_constant<int, Eigen::Dynamic>{});
+}
+// F̃ of the block, its row count fixed at compile time where S is.
+template <int S>
+auto svec_columns(const BlockTerms& b) {
+  return Eigen::Map<const Eigen::Matrix<double, S, Eigen::Dynamic>>(b.svec_terms.data(), b.svec_terms.rows(),
+                                                                     b.svec_terms.cols());
+}
+// A svec work vector: on the stack for a fixed S (a view of b.svec_work executed 6 % more
+// instructions on tdt-backward-box-1024), the block's buffer otherwise, so no call allocates.
+template <int S>
+auto svec_vector(BlockTerms& b) {
+  if constexpr (S == Eigen::Dynamic) return Eigen::Map<Vec>(b.svec_work.data(), b.svec_work.size());
+  else return Eigen::Matrix<double, S, 1>();
+}
+
+}  // namespace
+
+void BlockTerms::plan() {
+  // Densest first (as SDPA does): a dense Fᵢ — often F₀ — is then formed once as W Fᵢ W and
+  // paired with every sparser term, instead of entering every sparse pair sum.
+  std::sort(terms.begin(), terms.end(), [](const Term& a, const Term& c) {
+    return a.nonzeros != c.nonzeros ? a.nonzeros > c.nonzeros : a.var < c.var;
+  });
+  const double order = n;
+  // Multiply–adds per term a, with `later` the upper-triangle entries of the terms c ≥ a: full
+  // forms W Fₐ W (n³), rows forms Fₐ W and one length-n dot per later entry, pairs takes two
+  // products per pair of upper entries.
+  double later = 0, sparse_cost = 0;
+  for (auto it = terms.rbegin(); it != terms.rend(); ++it) {
+    const double nnz = it->nonzeros;
+    const double upper = static_cast<double>(it->value.size());
+    later += upper;
+    const double full = nnz * order + order * order * order + later;
+    const double rows = nnz * order + order * later;
+    const double pairs = 2 * upper * later;
+    it->route = (pairs <= rows && pairs <= full) ? Term::Route::pairs
+                : (rows <= full)                  ? Term::Route::rows
+                                                  : Term::Route::full;
+    sparse_cost += std::min({full, rows, pairs});
+  }
+  // The svec form for blocks of order 4–8 when its dense products, (s² + sT)·T multiply–adds
+  // with s = n(n+1)/2 and T terms, cost at most 3 times the sparse routes' count: the routes'
+  // loops over scattered entries take about 6 instructions per multiply–add, the dense products
+  // 1–2.  (The count leaves out A(M) and A*(c), s·T against the terms' nonzeros, six or more
+  // times per iteration: small next to the Schur entries for the blocks chosen.)  Measured with
+  // callgrind over whole benchmark runs in docs/sdp.md.
+  const double sv = order * (order + 1) / 2, nt = static_cast<double>(terms.size());
+  svec = false;
+  if (n >= 4 && n <= 8 && !terms.empty() && (sv * sv + sv * nt) * nt <= 3 * sparse_cost) use_svec();
+}
+
+void BlockTerms::use_svec() {
+  svec = true;
+  const int dim = n * (n + 1) / 2;
+  svec_work.resize(dim);
+  svec_terms = Mat::Zero(dim, static_cast<Eigen::Index>(terms.size()));
+  for (std::size_t t = 0; t < terms.size(); ++t) {
+    const Term& term = terms[t];
+    for (std::size_t e = 0; e < term.value.size(); ++e) {
+      const int i = term.col[e], j = term.row[e];  // (i ≥ j): svec runs over the lower triangle
+      svec_terms(svec_index(n, i, j), static_cast<Eigen::Index>(t)) += (i == j ? 1.0 : std::sqrt(2.0)) * term.value[e];
+    }
+  }
+}
+
+void BlockTerms::dots(const Mat& M) {
+  term_values.resize(static_cast<Eigen::Index>(terms.size()));
+  if (!svec) {
+    for (std::size_t t = 0; t < terms.size(); ++t) term_values[static_cast<Eigen::Index>(t)] = dot_term(terms[t], M);
+    return;
+  }
+  with_svec_rows(n, [&](auto rows) {
+    constexpr int S = decltype(rows)::value;
+    const double r = std::sqrt(0.5);
+    auto v = svec_vector<S>(*this);
+    for (int j = 0, k = 0; j < n; ++j) {
+      v[k++] = M(j, j);
+      for (int i = j + 1; i < n; ++i) v[k++] = r * (M(i, j) + M(j, i));
+    }
+    const auto ft = svec_columns<S>(*this);
+    if constexpr (S == Eigen::Dynamic) term_values.noalias() = ft.transpose() * v;
+    else
+      for (Eigen::Index t = 0; t < ft.cols(); ++t) term_values[t] = ft.col(t).dot(v);
+  });
+}
+
+void BlockTerms::add(Mat& M) {
+  if (!svec) {
+    for (std::size_t t = 0; t < terms.size(); ++t)
+      if (const double c = term_coefs[static_cast<Eigen::Index>(t)]; c != 0.0) add_term(terms[t], c, M);
+    return;
+  }
+  with_svec_rows(n, [&](auto rows) {
+    constexpr int S = decltype(rows)::value;
+    const double r = std::sqrt(0.5);
+    const auto ft = svec_columns<S>(*this);
+    auto v = svec_vector<S>(*this);
+    if constexpr (S == Eigen::Dynamic) {
+      v.noalias() = ft * term_coefs;
+    } else {
+      v.setZero();
+      for (Eigen::Index t = 0; t < ft.cols(); ++t)
+        if (const double c = term_coefs[t]; c != 0.0) v += c * ft.col(t);
+    }
+    for (int j = 0, k = 0; j < n; ++j) {
+      M(j, j) += v[k++];
+      for (int i = j + 1; i < n; ++i, ++k) {
+        M(i, j) += r * v[k];
+        M(j, i) += r * v[k];
+      }
+    }
+  });
+}
+
+void BlockSchur::reserve(const BlockTerms& b) {
+  const auto nt = static_cast<Eigen::Index>(b.terms.size());
+  const Eigen::Index n2 = Eigen::Index{b.n} * b.n;
+  if (row_.size() < nt) row_.resize(nt);
+  if (work_.size() < n2) work_.resize(n2), wfw_.resize(n2);
+  if (!b.svec) return;
+  const Eigen::Index dim = b.svec_terms.rows();
+  if (kron_.rows() < dim) kron_.resize(dim, dim);
+  if (kron_terms_.size() < dim * nt) kron_terms_.resize(dim, nt);
+  if (local_.rows() < nt) local_.resize(nt, nt);
+}
+
+void BlockSchur::release() {
+  kron_.resize(0, 0), kron_terms_.resize(0, 0), local_.resize(0, 0);
+  row_.resize(0), work_.resize(0), wfw_.resize(0);
+}
+
+void BlockSchur::begin(const BlockTerms& b, const Mat& W) {
+  block_ = &b;
+  w_ = &W;
+  if (!b.svec) return;
+  // K = W ⊛ W, svec(W A W) = K svec(A) for symmetric A:
+  //   K[(ij),(kl)] = cᵢⱼ cₖₗ (Wᵢₖ Wⱼₗ + Wᵢₗ Wⱼₖ)/2, c = 1 on the diagonal and √2 off it.
+  const int n = b.n;
+  with_svec_rows(n, [&](auto rows) {
+    constexpr int S = decltype(rows)::value;
+    const auto terms = svec_columns<S>(b);
+    const Eigen::Index dim = terms.rows(), nt = terms.cols();
+    Eigen::Map<Eigen::Matrix<double, S, S>> kron(kron_.data(), dim, dim);  // kron_: at least dim²
+    const double root2 = std::sqrt(2.0);
+    for (int j = 0, p = 0; j < n; ++j)
+      for (int i = j; i < n; ++i, ++p) {
+        const double cij = 0.5 * (i == j ? 1.0 : root2);
+        int q = p;  // from (k, l) = (i, j) on: the upper triangle of K, mirrored
+        for (int l = j; l < n; ++l)
+          for (int k = (l == j ? i : l); k < n; ++k, ++q) {
+            const double c = cij * (k == l ? 1.0 : root2);
+            kron(p, q) = kron(q, p) = c * (W(i, k) * W(j, l) + W(i, l) * W(j, k));
+          }
+      }
+    // K F̃, then ⟨F̃ₐ, K F̃_c⟩ for a ≤ c into local_: by GEMM for orders 7–8, column by column
+    // with the length fixed below (where Eigen's dynamic-size GEMM cost as many instructions as
+    // the sparse routes: 4×4 blocks).
+    Eigen::Map<Eigen::Matrix<double, S, Eigen::Dynamic>> kron_terms(kron_terms_.data(), dim, nt);
+    // Entry (a, c) is stored at (c, a), so that row(a) is a piece of a column.
+    if constexpr (S == Eigen::Dynamic) {
+      kron_terms.noalias() = kron * terms;
+      local_.topLeftCorner(nt, nt).noalias() = kron_terms.transpose() * terms;
+    } else {
+      for (Eigen::Index t = 0; t < nt; ++t) kron_terms.col(t).noalias() = kron.lazyProduct(terms.col(t));
+      double* out = local_.data();
+      const Eigen::Index ld = local_.rows();
+      for (Eigen::Index a = 0; a < nt; ++a)
+        for (Eigen::Index c = a; c < nt; ++c) out[c + a * ld] = terms.col(a).dot(kron_terms.col(c));
+    }
+  });
+}
+
+Eigen::Map<const Vec> BlockSchur::route_row(std::size_t a) {
+  const BlockTerms& b = *block_;
+  const std::size_t nt = b.terms.size();
+  const auto later = static_cast<Eigen::Index>(nt - a);  // entries c = a, …, nt − 1
+  Eigen::Map<const Vec> result(row_.data(), later);
+  with_size(b.n, [&](auto size) {
+    constexpr int N = decltype(size)::value;
+    const auto w = view<N>(*w_);
+    const Eigen::Index n = b.n;
+    const Term& ta = b.terms[a];
+    // W is symmetric (scaling), so are Fₐ, Fc and W Fₐ W: every route reads upper triangles only.
+    if (ta.route == Term::Route::pairs) {
+      // ⟨Fₐ, W Fc W⟩ = Σ over entries (i, j) of Fₐ and (k, l) of Fc of
+      //   weightᵢⱼ · halfₖₗ · (Wᵢₖ Wₗⱼ + Wᵢₗ Wₖⱼ),
+      // entry by entry of Fₐ so that its two columns of W stay in the cache for every c.
+      auto sums = row_.head(later);
+      sums.setZero();
+      for (std::size_t e = 0; e < ta.value.size(); ++e) {
+        const double* wi = w.data() + n * ta.row[e];
+        const double* wj = w.data() + n * ta.col[e];
+        const double wa = ta.weight(e);
+        for (std::size_t c = a; c < nt; ++c) {
+          const Term& tc = b.terms[c];
+          const int* k = tc.row.data();
+          const int* l = tc.col.data();
+          const double* h = tc.half.data();
+          double inner = 0;
+          for (std::size_t f = 0, nf = tc.half.size(); f < nf; ++f)
+            inner += h[f] * (wi[k[f]] * wj[l[f]] + wi[l[f]] * wj[k[f]]);
+          sums[static_cast<Eigen::Index>(c - a)] += wa * inner;
+        }
+      }
+      return;
+    }
+    auto work = view<N>(work_.data(), n);  // Fₐ W
+    work.setZero();
+    for (std::size_t e = 0; e < ta.value.size(); ++e) {
+      const int i = ta.row[e], j = ta.col[e];
+      work.row(i) += ta.value[e] * w.row(j);
+      if (i != j) work.row(j) += ta.value[e] * w.row(i);
+    }
+    if (ta.route == Term::Route::full) {
+      auto wfw = view<N>(wfw_.data(), n);
+      product<N, false, false>(w, work, wfw);  // W Fₐ W (BLAS for large blocks)
+      for (std::size_t c = a; c < nt; ++c) {
+        const Term& tc = b.terms[c];
+        double s = 0;
+        for (std::size_t f = 0; f < tc.value.size(); ++f) s += tc.weight(f) * wfw(tc.row[f], tc.col[f]);
+        row_[static_cast<Eigen::Index>(c - a)] = s;
+      }
+    } else {
+      for (std::size_t c = a; c < nt; ++c) {
+        const Term& tc = b.terms[c];
+        double s = 0;  // (W Fₐ W)ₖₗ = W.col(k) · (Fₐ W).col(l)
+        for (std::size_t f = 0; f < tc.value.size(); ++f) s += tc.weight(f) * w.col(tc.row[f]).dot(work.col(tc.col[f]));
+        row_[static_cast<Eigen::Index>(c - a)] = s;
+      }
+    }
+  });
+  return result;
+}
+
+}  // namespace trailercert::sdp::detail
