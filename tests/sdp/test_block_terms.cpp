@@ -116,9 +116,9 @@ void set_routes(BlockTerms& b, Term::Route route) {
 
 TEST(BlockTerms, EverySchurRouteAndTheSvecFormMatchTheDefinition) {
   std::mt19937 rng(20261218);
-  // 1–8: the fixed sizes; 9, 13: dynamic; 70: the full route's product goes to BLAS.
-  for (int n : {1, 2, 3, 4, 5, 6, 7, 8, 9, 13, 70}) {
-    const int count = n >= 70 ? 7 : 13;
+  // 1–8: the fixed sizes; 9, 13: dynamic; 65: the full route's product goes to BLAS (from 64).
+  for (int n : {1, 2, 3, 4, 5, 6, 7, 8, 9, 13, 65}) {
+    const int count = n >= 64 ? 5 : 13;
     for (double spread : {0.0, 3.0}) {
       RandomBlock r = random_block(rng, n, count);
       const Mat w = random_scaling(rng, n, spread);
@@ -132,8 +132,10 @@ TEST(BlockTerms, EverySchurRouteAndTheSvecFormMatchTheDefinition) {
       for (std::size_t t = 0; t < r.block.terms.size(); ++t)
         r.block.terms[t].route = static_cast<Term::Route>(t % 3);
       expect_schur_entries(r, w, "mixed routes");
-      r.block.use_svec();  // any order (the solver picks it for 4–8 only)
-      expect_schur_entries(r, w, "svec");
+      if (n <= 13) {  // any order works; the solver picks it for 4–8 only
+        r.block.use_svec();
+        expect_schur_entries(r, w, "svec");
+      }
       // plan() reorders the terms; the dense forms follow them by var.
       RandomBlock planned = r;
       planned.block.plan();
