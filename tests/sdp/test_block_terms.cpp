@@ -96,7 +96,8 @@ void expect_schur_entries(const RandomBlock& r, const Mat& w, const char* what) 
   const double w2 = w.squaredNorm();
   std::vector<Mat> wfw;  // W F_c W
   for (const Mat& f : r.dense) wfw.push_back(w * f * w);
-  schur.assemble(r.block, w, [&](std::size_t a, std::size_t c, double v) {
+  Mat work, product;
+  schur.assemble(r.block, w, work, product, [&](std::size_t a, std::size_t c, double v) {
     ASSERT_LE(a, c);
     ASSERT_LT(c, nt);
     ++seen[a * nt + c];

@@ -27,12 +27,6 @@ auto view(const Mat& M) {
   if constexpr (N == Eigen::Dynamic) return Eigen::Map<const Mat>(M.data(), M.rows(), M.cols());
   else return Eigen::Map<const Fixed<N>>(M.data());
 }
-// An n×n view of a scratch buffer of at least n² doubles.
-template <int N>
-auto view(double* data, Eigen::Index n) {
-  if constexpr (N == Eigen::Dynamic) return Eigen::Map<Mat>(data, n, n);
-  else return Eigen::Map<Fixed<N>>(data);
-}
 // An uninitialized n×n matrix of type M (fixed or dynamic size).
 template <class M>
 M square(Eigen::Index n) {

@@ -166,9 +166,7 @@ void BlockTerms::add(Mat& M) {
 
 void BlockSchur::reserve(const BlockTerms& b) {
   const auto nt = static_cast<Eigen::Index>(b.terms.size());
-  const Eigen::Index n2 = Eigen::Index{b.n} * b.n;
   if (row_.size() < nt) row_.resize(nt);
-  if (work_.size() < n2) work_.resize(n2), wfw_.resize(n2);
   if (!b.svec) return;
   const Eigen::Index dim = b.svec_terms.rows();
   if (kron_.rows() < dim) kron_.resize(dim, dim);
@@ -178,13 +176,19 @@ void BlockSchur::reserve(const BlockTerms& b) {
 
 void BlockSchur::release() {
   kron_.resize(0, 0), kron_terms_.resize(0, 0), local_.resize(0, 0);
-  row_.resize(0), work_.resize(0), wfw_.resize(0);
+  row_.resize(0);
 }
 
-void BlockSchur::begin(const BlockTerms& b, const Mat& W) {
+void BlockSchur::begin(const BlockTerms& b, const Mat& W, Mat& work, Mat& product) {
   block_ = &b;
   w_ = &W;
-  if (!b.svec) return;
+  work_ = &work;
+  product_ = &product;
+  if (!b.svec) {
+    work.resize(b.n, b.n);
+    product.resize(b.n, b.n);
+    return;
+  }
   // K = W ⊛ W, svec(W A W) = K svec(A) for symmetric A:
   //   K[(ij),(kl)] = cᵢⱼ cₖₗ (Wᵢₖ Wⱼₗ + Wᵢₗ Wⱼₖ)/2, c = 1 on the diagonal and √2 off it.
   const int n = b.n;
@@ -256,7 +260,7 @@ Eigen::Map<const Vec> BlockSchur::route_row(std::size_t a) {
       }
       return;
     }
-    auto work = view<N>(work_.data(), n);  // Fₐ W
+    auto work = view<N>(*work_);  // Fₐ W
     work.setZero();
     for (std::size_t e = 0; e < ta.value.size(); ++e) {
       const int i = ta.row[e], j = ta.col[e];
@@ -264,7 +268,7 @@ Eigen::Map<const Vec> BlockSchur::route_row(std::size_t a) {
       if (i != j) work.row(j) += ta.value[e] * w.row(i);
     }
     if (ta.route == Term::Route::full) {
-      auto wfw = view<N>(wfw_.data(), n);
+      auto wfw = view<N>(*product_);
       product<N, false, false>(w, work, wfw);  // W Fₐ W (BLAS for large blocks)
       for (std::size_t c = a; c < nt; ++c) {
         const Term& tc = b.terms[c];

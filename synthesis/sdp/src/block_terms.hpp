@@ -81,9 +81,10 @@ class BlockSchur {
   void reserve(const BlockTerms& b);
   // Frees the scratch.
   void release();
-  // Starts a block, with W symmetric exactly (the routes read its upper triangle).  b and W must
-  // outlive the rows read.
-  void begin(const BlockTerms& b, const Mat& W);
+  // Starts a block, with W symmetric exactly (the routes read its upper triangle).  work and
+  // product are n×n scratch the caller lends (resized here; the solver's per-block matrices, so
+  // that large blocks hold no extra n² buffers).  All four must outlive the rows read.
+  void begin(const BlockTerms& b, const Mat& W, Mat& work, Mat& product);
   // ⟨F_a, W F_c W⟩ for c = a, …, terms − 1, term a by its own route; valid until the next call.
   // (Inline for the svec form, which begin() has formed whole: tdt-backward-box-1024's 4×4
   // blocks ask for 12 rows each per iteration.)
@@ -95,8 +96,8 @@ class BlockSchur {
   }
   // sink(a, c, ⟨F_a, W F_c W⟩) for every a ≤ c.
   template <class Sink>
-  void assemble(const BlockTerms& b, const Mat& W, Sink&& sink) {
-    begin(b, W);
+  void assemble(const BlockTerms& b, const Mat& W, Mat& work, Mat& product, Sink&& sink) {
+    begin(b, W, work, product);
     for (std::size_t a = 0; a < b.terms.size(); ++a) {
       const auto values = row(a);
       for (Eigen::Index k = 0; k < values.size(); ++k) sink(a, a + static_cast<std::size_t>(k), values[k]);
@@ -108,9 +109,10 @@ class BlockSchur {
 
   const BlockTerms* block_ = nullptr;
   const Mat* w_ = nullptr;
+  Mat* work_ = nullptr;  // Fₐ W of the rows and full routes
+  Mat* product_ = nullptr;  // W Fₐ W of the full route
   Mat kron_, kron_terms_, local_;  // the svec form's W ⊛ W, K F̃ and F̃ᵀ K F̃ (entry (a, c) at (c, a))
   Vec row_;  // the current row
-  Vec work_, wfw_;  // n×n: Fₐ W and W Fₐ W of the rows and full routes
 };
 
 }  // namespace trailercert::sdp::detail

@@ -579,7 +579,7 @@ void Solver::assemble_schur() {
   double* values = sparse ? schur_->values() : nullptr;
   Mat& dense = schur_->dense();
   for (auto& b : psd_) {
-    block_schur_.assemble(b, b.W, [&](std::size_t a, std::size_t c, double v) {
+    block_schur_.assemble(b, b.W, b.work, b.G, [&](std::size_t a, std::size_t c, double v) {
       const int i = b.terms[a].var, j = b.terms[c].var;
       if (i == m_ || j == m_) {
         u_[i == m_ ? j : i] += v;  // u[m] = g₀ when both are F₀
