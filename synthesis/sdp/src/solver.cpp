@@ -92,7 +92,7 @@ using namespace detail;  // the block kernels and terms (block_kernels.hpp, bloc
 // A PSD block's terms (BlockTerms) and its share of the iteration.
 struct PsdBlock : BlockTerms {
   Mat F0;  // F₀ on this block, dense (fixed)
-  Mat Y, Z, Ly, Lz, R, W, rd, rdt, F0t, Qz, Qt, dYt, dZt, dY, dZ, G, Yp, Zp, work, corr;
+  Mat Y, Z, Ly, Lz, R, W, rd, rdt, F0t, Qz, Qt, dYt, dZt, dY, dZ, G, work;
   Mat saved_dY, saved_dZ;  // a direction kept while another is tried
   Vec lambda;
 };
@@ -830,22 +830,20 @@ double Solver::max_step() const {
   return a;
 }
 
-// Moves to the new iterate if every block of Y and Z passes a Cholesky factorization.
+// Moves to the new iterate if every block of Y and Z passes a Cholesky factorization.  The trial
+// point is formed in the factors' scratch (work, G) and factored there; Y and Z are updated only
+// once every block has passed, so a failed trial leaves the iterate as it was.
 bool Solver::take_step(double alpha) {
   for (auto& b : psd_) {
-    b.Yp = b.Y + alpha * b.dY;
-    b.Zp = b.Z + alpha * b.dZ;
-    b.work.resize(b.n, b.n);
-    b.G.resize(b.n, b.n);
+    b.work = b.Y + alpha * b.dY;
+    b.G = b.Z + alpha * b.dZ;
     const bool ok = with_size(b.n, [&](auto size) {
       constexpr int N = decltype(size)::value;
       if constexpr (N == Eigen::Dynamic) {
         // allFinite: Eigen::LLT lets a NaN pivot through; the small blocks' Cholesky does not.
-        if (!b.Yp.allFinite() || !b.Zp.allFinite()) return false;
-        // Factored in place in the factors' storage (Eigen::LLT<Mat> would hold copies of its
-        // own), the strict upper triangles then cleared: the scaling multiplies whole matrices.
-        b.work = b.Yp;
-        b.G = b.Zp;
+        if (!b.work.allFinite() || !b.G.allFinite()) return false;
+        // Factored in place (Eigen::LLT<Mat> would hold copies of its own), the strict upper
+        // triangles then cleared: the scaling multiplies whole matrices.
         Eigen::LLT<Eigen::Ref<Mat>> ly(b.work), lz(b.G);
         if (ly.info() != Eigen::Success || lz.info() != Eigen::Success) return false;
         b.work.triangularView<Eigen::StrictlyUpper>().setZero();
@@ -853,7 +851,7 @@ bool Solver::take_step(double alpha) {
         return true;
       } else {
         Fixed<N> ly, lz;
-        if (!detail::small_cholesky<N>(view<N>(b.Yp), ly) || !detail::small_cholesky<N>(view<N>(b.Zp), lz)) return false;
+        if (!detail::small_cholesky<N>(view<N>(b.work), ly) || !detail::small_cholesky<N>(view<N>(b.G), lz)) return false;
         view<N>(b.work) = ly;
         view<N>(b.G) = lz;
         return true;
@@ -867,8 +865,8 @@ bool Solver::take_step(double alpha) {
   const double tau = tau_ + alpha * dtau_, kappa = kappa_ + alpha * dkappa_;
   if (!(tau > 0) || (!fixed_tau_ && !(kappa > 0))) return false;
   for (auto& b : psd_) {
-    std::swap(b.Y, b.Yp);
-    std::swap(b.Z, b.Zp);
+    b.Y += alpha * b.dY;  // the trial point again, entry by entry the same arithmetic
+    b.Z += alpha * b.dZ;
     std::swap(b.Ly, b.work);
     std::swap(b.Lz, b.G);
   }
@@ -916,13 +914,13 @@ void Solver::save_best(double err) {
   best_lpz_ = lp_.z;
 }
 
-// Frees what only the iterations use (21 matrices per block, the Schur complement), so that the
+// Frees what only the iterations use (18 matrices per block, the Schur complement), so that the
 // result's copies and the DIMACS errors do not add to the peak: the iterate (Y, Z, x, τ), the
 // best one and the certificates' data stay.
 void Solver::release_workspace() {
   for (auto& b : psd_)
     for (Mat* m : {&b.F0, &b.Ly, &b.Lz, &b.R, &b.W, &b.rd, &b.rdt, &b.F0t, &b.Qz, &b.Qt, &b.dYt, &b.dZt, &b.dY,
-                   &b.dZ, &b.G, &b.Yp, &b.Zp, &b.work, &b.corr, &b.saved_dY, &b.saved_dZ})
+                   &b.dZ, &b.G, &b.work, &b.saved_dY, &b.saved_dZ})
       m->resize(0, 0);
   schur_.reset();
   block_schur_.release();
@@ -1114,11 +1112,13 @@ Result Solver::run() {
     // w = 0 (pure centring) and the longer of the two steps is kept.
     const double rtau_center = sigma * mu_ - tau_ * kappa_;
     const double second_tau = dtau_ * dkappa_;
-    for (auto& b : psd_) {  // dỸ∘dZ̃ = (dỸ dZ̃ + (dỸ dZ̃)ᵀ)/2: both factors are symmetric
-      b.corr.resize(b.n, b.n);
+    // dỸ∘dZ̃ = (dỸ dZ̃ + (dỸ dZ̃)ᵀ)/2 (both factors are symmetric), held in work: the directions
+    // do not use it, and take_step, which does, comes after both correctors.
+    for (auto& b : psd_) {
+      b.work.resize(b.n, b.n);
       with_size(b.n, [&](auto size) {
         constexpr int N = decltype(size)::value;
-        auto corr = view<N>(b.corr);
+        auto corr = view<N>(b.work);
         product<N, false, false>(view<N>(b.dYt), view<N>(b.dZt), corr);
         if constexpr (N == Eigen::Dynamic) corr = (0.5 * (corr + corr.transpose())).eval();
         else corr = 0.5 * (corr + corr.transpose()).eval();
@@ -1130,7 +1130,7 @@ Result Solver::run() {
         b.G.resize(b.n, b.n);
         for (int j = 0; j < b.n; ++j)
           for (int i = 0; i < b.n; ++i) {
-            const double rc = (i == j ? sigma * mu_ - b.lambda[i] * b.lambda[i] : 0.0) - w * b.corr(i, j);
+            const double rc = (i == j ? sigma * mu_ - b.lambda[i] * b.lambda[i] : 0.0) - w * b.work(i, j);
             b.G(i, j) = 2.0 * rc / (b.lambda[i] + b.lambda[j]);
           }
       }
