@@ -42,7 +42,7 @@ std::vector<Row> table() {
 // so their bounds leave that much room.
 const std::map<std::string, double>& shortfalls() {
   static const std::map<std::string, double> m = {
-      {"gpp100", 1e-6}, {"hinf1", 5e-6}, {"hinf2", 2e-5}, {"hinf3", 2e-5}, {"hinf4", 2e-6},
+      {"hinf1", 5e-6}, {"hinf2", 2e-5}, {"hinf3", 2e-5}, {"hinf4", 2e-6},
       {"hinf5", 5e-5},  {"hinf6", 5e-5}, {"hinf7", 2e-4}, {"hinf8", 3e-5}, {"hinf9", 1e-4}};
   return m;
 }

@@ -113,6 +113,44 @@ TEST(SdpSolver, SvecBlocksReachThePlantedOptimum) {
 }
 
 // A new last variable repeats variable 1 (same Fᵢ, same cost): the Schur complement is singular.
+// A graph-partitioning relaxation shaped like SDPLIB's gpp problems: diag(Y) = 1 and ⟨J, Y⟩ = 0
+// with J the all-ones matrix, so every feasible Y is singular along the ones vector (no interior)
+// and the dual side's τ settles early.  The end game then lives on its refinement: before the
+// conjugate-gradient refinement (refine_in_end_game) these stopped at 2.7e-7..5.5e-7.
+Problem graph_partition(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  Problem p;
+  p.num_variables = n + 1;
+  p.blocks.push_back({BlockKind::psd, n});
+  p.c = VectorXd::Ones(n + 1);
+  p.c[0] = 0.0;
+  std::vector<int> degree(static_cast<std::size_t>(n), 0);
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      if (uniform(rng) < 0.12) {
+        p.add(0, 0, i, j, 0.25);
+        ++degree[static_cast<std::size_t>(i)], ++degree[static_cast<std::size_t>(j)];
+      }
+  for (int i = 0; i < n; ++i) {
+    p.add(0, 0, i, i, -0.25 * degree[static_cast<std::size_t>(i)] - 0.25);
+    for (int j = i; j < n; ++j) p.add(1, 0, i, j, 1.0);
+    p.add(i + 2, 0, i, i, 1.0);
+  }
+  return p;
+}
+
+TEST(SdpSolver, ProblemsWithoutInteriorReachFullAccuracy) {
+  for (auto [n, seed] : {std::pair{30, 2u}, std::pair{50, 4u}}) {
+    SCOPED_TRACE(::testing::Message() << "n = " << n);
+    const Problem p = graph_partition(n, seed);
+    Result r = solve(p);
+    EXPECT_TRUE(r.info.status == Status::solved || r.info.status == Status::solved_inaccurate) << r.info.FullReport();
+    EXPECT_LE(worst(r.info), 1e-7) << r.info.FullReport();
+    EXPECT_NEAR(r.info.primal_objective, r.info.dual_objective, 1e-6 * (1 + std::fabs(r.info.primal_objective)));
+  }
+}
+
 Problem with_duplicated_first_variable(const Problem& original) {
   Problem p = original;
   const int m = ++p.num_variables;

@@ -94,6 +94,7 @@ struct PsdBlock : BlockTerms {
   Mat F0;  // F₀ on this block, dense (fixed)
   Mat Y, Z, Ly, Lz, R, W, rd, rdt, F0t, Qz, Qt, dYt, dZt, dY, dZ, G, work;
   Mat saved_dY, saved_dZ;  // a direction kept while another is tried
+  Mat sum_dY, sum_dZ;  // the end game's refined direction, summed (refine_in_end_game)
   Vec lambda;
 };
 
@@ -102,7 +103,7 @@ struct LpBlock {
   int n = 0;
   std::vector<std::vector<std::pair<int, double>>> rows;  // per index: (var ascending, value)
   std::vector<std::vector<int>> positions;
-  Vec y, z, rd, dyt, dzt, dy, dz, g, r, lambda, yp, zp, corr, saved_dy, saved_dz;
+  Vec y, z, rd, dyt, dzt, dy, dz, g, r, lambda, yp, zp, corr, saved_dy, saved_dz, sum_dy, sum_dz;
 };
 
 // Largest α with L Lᵀ + α Δ ⪰ 0, from the eigenvalues of L⁻¹ Δ L⁻ᵀ (∞ when Δ ⪰ 0).  The
@@ -213,6 +214,7 @@ class Solver {
   void scaling();
   void assemble_schur();
   void direction(double eta, double rtau);
+  void refine_in_end_game(double eta, double tolerance);
   void prepare_tau_elimination();
   void build_direction(const Vec& dx, double dtau, double eta, bool with_g);
   void first_direction(double eta, double rtau);
@@ -692,6 +694,10 @@ void Solver::direction(double eta, double rtau) {
   // to achieve: the residual reduction η·rp, η·rg, or the tolerance itself.
   const double e1_ok = 1e-3 * (eta * rp_.lpNorm<Eigen::Infinity>() + settings_.tolerance * tau_ * (1 + c_norm_));
   const double e3_ok = 1e-3 * (eta * std::fabs(rg_) + settings_.tolerance * tau_ * (1 + std::fabs(pobj_)));
+  if (fixed_tau_) {
+    if (m_ > 0) refine_in_end_game(eta, e1_ok);
+    return;
+  }
   for (int round = 0; round < 2 && m_ > 0; ++round) {
     direction_products(ay, f0y);
     const Vec e1 = ay - problem_.c * dtau_ + eta * rp_;
@@ -705,6 +711,79 @@ void Solver::direction(double eta, double rtau) {
     dkappa_ = fixed_tau_ ? 0.0 : (rtau - kappa_ * dtau_) / tau_;
     build_direction(dx_, dtau_, eta, true);
   }
+}
+
+// The end game's refinement of a direction (τ frozen, dτ = 0).  Adding the homogeneous
+// direction of v (build_direction(v, 0, 0, false): dZ = A*(v), dY = −W A*(v) W) changes the
+// dual-equality error E1 = A(dY) + η rp by −M v, with M the operator A(W A*(·) W) as the
+// direction applies it.  Two things made the refinement of direction() fail here (gpp100: E1
+// grew 3–6× per round):
+// - it rebuilt the whole direction from the corrected dx, whose rounding (a congruence of the
+//   full dZ with an R spread over many decades) is larger than the error it corrects; here the
+//   corrections are added to the direction, and their rounding is that of the small terms;
+// - the factored M̂ can be far from M, so that the stationary iteration dx += M̂⁻¹E1 diverges;
+//   here conjugate gradients on M v = E1 with M̂ as the preconditioner (gpp100: 2 steps to 1e-17,
+//   M̂⁻¹M having few distinct eigenvalues there).
+// A step that makes ‖E1‖∞ larger is undone and ends the refinement (CG minimizes another norm).
+// dỸ and dZ̃ are formed again from the summed dZ at the end (the predictor's second-order term
+// reads them).
+void Solver::refine_in_end_game(double eta, double tolerance) {
+  Vec ay;
+  double f0y = 0;
+  direction_products(ay, f0y);
+  Vec r = ay + eta * rp_;  // E1: the residual of M v = E1
+  double r_norm = r.lpNorm<Eigen::Infinity>();
+  if (r_norm <= tolerance) return;
+  for (auto& b : psd_) b.sum_dY = b.dY, b.sum_dZ = b.dZ;
+  lp_.sum_dy = lp_.dy, lp_.sum_dz = lp_.dz;
+  auto precondition = [&](const Vec& v) {
+    const auto ts = Clock::now();
+    Vec z = v;
+    schur_->solve(z);
+    t_factor_ += seconds_since(ts);
+    return z;
+  };
+  auto add_homogeneous = [&](double a) {  // the summed direction += a · the one just built
+    for (auto& b : psd_) b.sum_dY += a * b.dY, b.sum_dZ += a * b.dZ;
+    lp_.sum_dy += a * lp_.dy, lp_.sum_dz += a * lp_.dz;
+  };
+  Vec z = precondition(r), v = z, mv;
+  double rz = r.dot(z);
+  for (int k = 0; k < 4; ++k) {
+    build_direction(v, 0.0, 0.0, false);
+    direction_products(mv, f0y);
+    mv = -mv;  // M v
+    const double vmv = v.dot(mv);
+    if (!(vmv > 0) || !(rz > 0)) break;
+    const double a = rz / vmv;
+    const Vec r_next = r - a * mv;
+    const double r_next_norm = r_next.lpNorm<Eigen::Infinity>();
+    if (!(r_next_norm < r_norm)) break;
+    add_homogeneous(a);
+    dx_ += a * v;
+    r = r_next;
+    r_norm = r_next_norm;
+    if (r_norm <= tolerance) break;
+    z = precondition(r);
+    const double rz_next = r.dot(z);
+    v = z + (rz_next / rz) * v;
+    rz = rz_next;
+  }
+  for (auto& b : psd_) {
+    std::swap(b.dY, b.sum_dY);
+    std::swap(b.dZ, b.sum_dZ);
+  }
+  std::swap(lp_.dy, lp_.sum_dy);
+  std::swap(lp_.dz, lp_.sum_dz);
+  for (auto& b : psd_) {  // the homogeneous builds overwrote dỸ and dZ̃
+    with_size(b.n, [&](auto size) {
+      constexpr int N = decltype(size)::value;
+      rt_x_r<N>(view<N>(b.R), view<N>(b.dZ), view<N>(b.dZt));
+      view<N>(b.dYt) = view<N>(b.G) - view<N>(b.dZt);
+    });
+  }
+  lp_.dzt = lp_.r.cwiseProduct(lp_.dz);
+  lp_.dyt = lp_.g - lp_.dzt;
 }
 
 // The direction for the right-hand side in rhs_, in as few block products as possible: with
@@ -920,7 +999,7 @@ void Solver::save_best(double err) {
 void Solver::release_workspace() {
   for (auto& b : psd_)
     for (Mat* m : {&b.F0, &b.Ly, &b.Lz, &b.R, &b.W, &b.rd, &b.rdt, &b.F0t, &b.Qz, &b.Qt, &b.dYt, &b.dZt, &b.dY,
-                   &b.dZ, &b.G, &b.work, &b.saved_dY, &b.saved_dZ})
+                   &b.dZ, &b.G, &b.work, &b.saved_dY, &b.saved_dZ, &b.sum_dY, &b.sum_dZ})
       m->resize(0, 0);
   schur_.reset();
   block_schur_.release();
