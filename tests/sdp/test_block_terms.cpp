@@ -87,9 +87,24 @@ Mat random_scaling(std::mt19937& rng, int n, double spread) {
 
 // The block's entries against tr(Fₐ W F_c W), relative to ‖Fₐ‖‖F_c‖‖W‖² (the rounding of any
 // order of summation), for every a ≤ c; and that the sink sees each pair exactly once.
+// The solver's BlockSchur is reserved for its largest block and reused for every block: so is this
+// one, first reserved for an 8×8 svec block of 40 terms, so that a leading dimension or offset
+// taken from the scratch instead of the block would show.
+BlockSchur& shared_schur() {
+  static BlockSchur schur = [] {
+    BlockSchur s;
+    std::mt19937 rng(99);
+    RandomBlock big = random_block(rng, 8, 40, true);
+    big.block.use_svec();
+    s.reserve(big.block);
+    return s;
+  }();
+  return schur;
+}
+
 void expect_schur_entries(const RandomBlock& r, const Mat& w, const char* what) {
   SCOPED_TRACE(::testing::Message() << what << ", n = " << r.block.n << ", terms = " << r.block.terms.size());
-  BlockSchur schur;
+  BlockSchur& schur = shared_schur();
   schur.reserve(r.block);
   const std::size_t nt = r.block.terms.size();
   std::vector<int> seen(nt * nt, 0);

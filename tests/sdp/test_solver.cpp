@@ -112,7 +112,6 @@ TEST(SdpSolver, SvecBlocksReachThePlantedOptimum) {
   }
 }
 
-// A new last variable repeats variable 1 (same Fᵢ, same cost): the Schur complement is singular.
 // A graph-partitioning relaxation shaped like SDPLIB's gpp problems: diag(Y) = 1 and ⟨J, Y⟩ = 0
 // with J the all-ones matrix, so every feasible Y is singular along the ones vector (no interior)
 // and the dual side's τ settles early.  The end game then lives on its refinement: before the
@@ -151,6 +150,7 @@ TEST(SdpSolver, ProblemsWithoutInteriorReachFullAccuracy) {
   }
 }
 
+// A new last variable repeats variable 1 (same Fᵢ, same cost): the Schur complement is singular.
 Problem with_duplicated_first_variable(const Problem& original) {
   Problem p = original;
   const int m = ++p.num_variables;

@@ -2,6 +2,7 @@
 #include "block_terms.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <type_traits>
 
@@ -189,6 +190,8 @@ void BlockSchur::begin(const BlockTerms& b, const Mat& W, Mat& work, Mat& produc
     product.resize(b.n, b.n);
     return;
   }
+  assert(kron_.rows() >= b.svec_terms.rows() && local_.rows() >= static_cast<Eigen::Index>(b.terms.size()) &&
+         kron_terms_.size() >= b.svec_terms.size() && "BlockSchur::reserve was not called for this block");
   // K = W ⊛ W, svec(W A W) = K svec(A) for symmetric A:
   //   K[(ij),(kl)] = cᵢⱼ cₖₗ (Wᵢₖ Wⱼₗ + Wᵢₗ Wⱼₖ)/2, c = 1 on the diagonal and √2 off it.
   const int n = b.n;

@@ -74,7 +74,8 @@ struct BlockTerms {
 
 // ⟨Fₐ, W F_c W⟩ for the pairs of terms of a block, row by row of the block's upper triangle,
 // with scratch sized once for the largest block, so that mixed orders allocate nothing per
-// iteration and no terms×terms matrix is held (a large block has a term per free variable).
+// iteration; the sparse routes hold no terms×terms matrix (a large block has a term per free
+// variable), only the svec form does (its blocks have order 4–8 in the solver).
 class BlockSchur {
  public:
   // Grows the scratch to fit the block.

@@ -213,8 +213,8 @@ class Solver {
   void residuals();
   void scaling();
   void assemble_schur();
-  void direction(double eta, double rtau);
-  void refine_in_end_game(double eta, double tolerance);
+  void direction(double eta, double rtau, bool scaled_needed);
+  void refine_in_end_game(double eta, double tolerance, bool scaled_needed);
   void prepare_tau_elimination();
   void build_direction(const Vec& dx, double dtau, double eta, bool with_g);
   void first_direction(double eta, double rtau);
@@ -649,8 +649,9 @@ void Solver::prepare_tau_elimination() {
 }
 
 // The Newton direction for the complementarity right-hand side held in b.G (scaled space) and
-// lp_.g, residual weight η and the τκ right-hand side rτ.
-void Solver::direction(double eta, double rtau) {
+// lp_.g, residual weight η and the τκ right-hand side rτ.  scaled_needed: whether dỸ and dZ̃
+// are read afterwards (the predictor's), not only dY and dZ.
+void Solver::direction(double eta, double rtau, bool scaled_needed) {
   // rhs = A(T) + η rp with T = R (G − η Rᵀ rd R) Rᵀ.
   rhs_ = eta * rp_;
   for (auto& b : psd_) {
@@ -680,7 +681,6 @@ void Solver::direction(double eta, double rtau) {
     p_ = rhs1;
     schur_->solve(p_);
     t_factor_ += seconds_since(ts);
-    if (fixed_tau_) return std::make_pair(Vec(p_), 0.0);
     build_direction(p_, 0.0, eta_rd, with_g);
     direction_products(ay, f0y);
     const double cp = m_ > 0 ? problem_.c.dot(p_) : 0.0;
@@ -689,26 +689,27 @@ void Solver::direction(double eta, double rtau) {
   };
   first_direction(eta, rtau);
   // Iterative refinement against the equations themselves: E1 = A(dY) − c dτ + η rp and
-  // E3 = ⟨F₀,dY⟩ − cᵀdx − dκ + η rg, evaluated on the direction that will be applied.
-  // A correction is worth its cost only when the error is not small against what the step is
-  // to achieve: the residual reduction η·rp, η·rg, or the tolerance itself.
+  // E3 = ⟨F₀,dY⟩ − cᵀdx − dκ + η rg, evaluated on the direction that will be applied (in the
+  // end game, where dτ = 0 and E3 = 0, by refine_in_end_game).  A correction is worth its cost
+  // only when the error is not small against what the step is to achieve: the residual
+  // reduction η·rp, η·rg, or the tolerance itself.
   const double e1_ok = 1e-3 * (eta * rp_.lpNorm<Eigen::Infinity>() + settings_.tolerance * tau_ * (1 + c_norm_));
   const double e3_ok = 1e-3 * (eta * std::fabs(rg_) + settings_.tolerance * tau_ * (1 + std::fabs(pobj_)));
   if (fixed_tau_) {
-    if (m_ > 0) refine_in_end_game(eta, e1_ok);
+    if (m_ > 0) refine_in_end_game(eta, e1_ok, scaled_needed);
     return;
   }
   for (int round = 0; round < 2 && m_ > 0; ++round) {
     direction_products(ay, f0y);
     const Vec e1 = ay - problem_.c * dtau_ + eta * rp_;
-    const double e3 = fixed_tau_ ? 0.0 : f0y - problem_.c.dot(dx_) - dkappa_ + eta * rg_;
+    const double e3 = f0y - problem_.c.dot(dx_) - dkappa_ + eta * rg_;
     if (e1.lpNorm<Eigen::Infinity>() <= e1_ok && std::fabs(e3) <= e3_ok) break;
     const Vec dx_before = dx_;
     const double dtau_before = dtau_;
     auto [cx, ct] = solve_tau(e1, -e3, 0.0, false);
     dx_ = dx_before + cx;
     dtau_ = dtau_before + ct;
-    dkappa_ = fixed_tau_ ? 0.0 : (rtau - kappa_ * dtau_) / tau_;
+    dkappa_ = (rtau - kappa_ * dtau_) / tau_;
     build_direction(dx_, dtau_, eta, true);
   }
 }
@@ -722,12 +723,14 @@ void Solver::direction(double eta, double rtau) {
 //   full dZ with an R spread over many decades) is larger than the error it corrects; here the
 //   corrections are added to the direction, and their rounding is that of the small terms;
 // - the factored M̂ can be far from M, so that the stationary iteration dx += M̂⁻¹E1 diverges;
-//   here conjugate gradients on M v = E1 with M̂ as the preconditioner (gpp100: 2 steps to 1e-17,
+//   here conjugate gradients on M v = E1 with M̂ as the preconditioner (gpp100: 1–2 steps to
+//   the tolerance, often to 1e-17 measured on the summed direction itself,
 //   M̂⁻¹M having few distinct eigenvalues there).
-// A step that makes ‖E1‖∞ larger is undone and ends the refinement (CG minimizes another norm).
-// dỸ and dZ̃ are formed again from the summed dZ at the end (the predictor's second-order term
-// reads them).
-void Solver::refine_in_end_game(double eta, double tolerance) {
+// A step that makes the recurrence's ‖E1‖∞ larger is not taken and ends the refinement (CG
+// minimizes another norm); on gpp100 the recurrence and E1 of the summed direction agreed to
+// 1e-17.  dỸ and dZ̃ are formed again from the summed dZ at the end when the predictor's
+// second-order term is to read them.
+void Solver::refine_in_end_game(double eta, double tolerance, bool scaled_needed) {
   Vec ay;
   double f0y = 0;
   direction_products(ay, f0y);
@@ -743,10 +746,8 @@ void Solver::refine_in_end_game(double eta, double tolerance) {
     t_factor_ += seconds_since(ts);
     return z;
   };
-  auto add_homogeneous = [&](double a) {  // the summed direction += a · the one just built
-    for (auto& b : psd_) b.sum_dY += a * b.dY, b.sum_dZ += a * b.dZ;
-    lp_.sum_dy += a * lp_.dy, lp_.sum_dz += a * lp_.dz;
-  };
+  // The flexible (Polak–Ribière) β: SchurSystem::solve refines against M̂ and may use a shifted
+  // factor, so the preconditioner is not exactly one fixed linear operator.
   Vec z = precondition(r), v = z, mv;
   double rz = r.dot(z);
   for (int k = 0; k < 4; ++k) {
@@ -756,26 +757,30 @@ void Solver::refine_in_end_game(double eta, double tolerance) {
     const double vmv = v.dot(mv);
     if (!(vmv > 0) || !(rz > 0)) break;
     const double a = rz / vmv;
-    const Vec r_next = r - a * mv;
+    Vec r_next = r - a * mv;
     const double r_next_norm = r_next.lpNorm<Eigen::Infinity>();
     if (!(r_next_norm < r_norm)) break;
-    add_homogeneous(a);
+    for (auto& b : psd_) b.sum_dY += a * b.dY, b.sum_dZ += a * b.dZ;  // the direction += a · v's
+    lp_.sum_dy += a * lp_.dy, lp_.sum_dz += a * lp_.dz;
     dx_ += a * v;
-    r = r_next;
     r_norm = r_next_norm;
     if (r_norm <= tolerance) break;
-    z = precondition(r);
-    const double rz_next = r.dot(z);
-    v = z + (rz_next / rz) * v;
-    rz = rz_next;
+    Vec z_next = precondition(r_next);
+    const double beta = std::max(0.0, z_next.dot(r_next - r) / rz);
+    r = std::move(r_next);
+    rz = r.dot(z_next);
+    v = z_next + beta * v;
   }
   for (auto& b : psd_) {
     std::swap(b.dY, b.sum_dY);
     std::swap(b.dZ, b.sum_dZ);
+    b.sum_dY.resize(0, 0), b.sum_dZ.resize(0, 0);  // two matrices per block only while refining
   }
   std::swap(lp_.dy, lp_.sum_dy);
   std::swap(lp_.dz, lp_.sum_dz);
-  for (auto& b : psd_) {  // the homogeneous builds overwrote dỸ and dZ̃
+  // The homogeneous builds overwrote dỸ and dZ̃; the predictor's second-order term reads them.
+  if (!scaled_needed) return;
+  for (auto& b : psd_) {
     with_size(b.n, [&](auto size) {
       constexpr int N = decltype(size)::value;
       rt_x_r<N>(view<N>(b.R), view<N>(b.dZ), view<N>(b.dZt));
@@ -944,7 +949,10 @@ bool Solver::take_step(double alpha) {
   const double tau = tau_ + alpha * dtau_, kappa = kappa_ + alpha * dkappa_;
   if (!(tau > 0) || (!fixed_tau_ && !(kappa > 0))) return false;
   for (auto& b : psd_) {
-    b.Y += alpha * b.dY;  // the trial point again, entry by entry the same arithmetic
+    // The trial point again, entry by entry the same arithmetic (so Ly, Lz are the factors of
+    // exactly these Y, Z), as long as the compiler contracts neither expression into an FMA:
+    // the portable build's x86-64 baseline has none.
+    b.Y += alpha * b.dY;
     b.Z += alpha * b.dZ;
     std::swap(b.Ly, b.work);
     std::swap(b.Lz, b.G);
@@ -993,7 +1001,8 @@ void Solver::save_best(double err) {
   best_lpz_ = lp_.z;
 }
 
-// Frees what only the iterations use (18 matrices per block, the Schur complement), so that the
+// Frees what only the iterations use (every matrix of a block but the iterate, the Schur
+// complement), so that the
 // result's copies and the DIMACS errors do not add to the peak: the iterate (Y, Z, x, τ), the
 // best one and the certificates' data stay.
 void Solver::release_workspace() {
@@ -1168,7 +1177,7 @@ Result Solver::run() {
       b.G.diagonal() = -b.lambda;
     }
     lp_.g = -lp_.lambda;
-    direction(1.0, -tau_ * kappa_);
+    direction(1.0, -tau_ * kappa_, true);
     symmetrize_direction();
     const double alpha_a = std::min(1.0, max_step());
     double mu_a = (tau_ + alpha_a * dtau_) * (kappa_ + alpha_a * dkappa_);
@@ -1214,7 +1223,7 @@ Result Solver::run() {
           }
       }
       lp_.g = ((sigma * mu_ - lp_.lambda.array().square() - w * lp_.corr.array()) / lp_.lambda.array()).matrix();
-      direction(fixed_tau_ ? 1.0 : 1.0 - sigma, rtau_center - w * second_tau);
+      direction(fixed_tau_ ? 1.0 : 1.0 - sigma, rtau_center - w * second_tau, false);
       symmetrize_direction();
       return max_step();
     };
