@@ -216,6 +216,7 @@ class Solver {
   void direction(double eta, double rtau, bool scaled_needed);
   void refine_in_end_game(double eta, double tolerance, bool scaled_needed);
   void prepare_tau_elimination();
+  void timed_solve(Vec& v);
   void build_direction(const Vec& dx, double dtau, double eta, bool with_g);
   void first_direction(double eta, double rtau);
   void finish_direction(bool with_g);
@@ -648,6 +649,13 @@ void Solver::prepare_tau_elimination() {
   den_ = norm2 + std::max(0.0, m_ > 0 ? problem_.c.dot(w) : 0.0);
 }
 
+// v ← M⁻¹v with the factored Schur complement, its time counted as the factorization's.
+void Solver::timed_solve(Vec& v) {
+  const auto ts = Clock::now();
+  schur_->solve(v);
+  t_factor_ += seconds_since(ts);
+}
+
 // The Newton direction for the complementarity right-hand side held in b.G (scaled space) and
 // lp_.g, residual weight η and the τκ right-hand side rτ.  scaled_needed: whether dỸ and dZ̃
 // are read afterwards (the predictor's), not only dY and dZ.
@@ -677,10 +685,8 @@ void Solver::direction(double eta, double rtau, bool scaled_needed) {
   // dx = p + q dτ with p = M⁻¹ rhs.  The τ equation needs ⟨F₀, dY⟩; it is evaluated on the
   // direction itself (formed in the scaled space), not as t₀ − uᵀp, which cancels.
   auto solve_tau = [&](const Vec& rhs1, double rhs3, double eta_rd, bool with_g) {
-    const auto ts = Clock::now();
     p_ = rhs1;
-    schur_->solve(p_);
-    t_factor_ += seconds_since(ts);
+    timed_solve(p_);
     build_direction(p_, 0.0, eta_rd, with_g);
     direction_products(ay, f0y);
     const double cp = m_ > 0 ? problem_.c.dot(p_) : 0.0;
@@ -740,10 +746,8 @@ void Solver::refine_in_end_game(double eta, double tolerance, bool scaled_needed
   for (auto& b : psd_) b.sum_dY = b.dY, b.sum_dZ = b.dZ;
   lp_.sum_dy = lp_.dy, lp_.sum_dz = lp_.dz;
   auto precondition = [&](const Vec& v) {
-    const auto ts = Clock::now();
     Vec z = v;
-    schur_->solve(z);
-    t_factor_ += seconds_since(ts);
+    timed_solve(z);
     return z;
   };
   // The flexible (Polak–Ribière) β: SchurSystem::solve refines against M̂ and may use a shifted
@@ -796,10 +800,8 @@ void Solver::refine_in_end_game(double eta, double tolerance, bool scaled_needed
 // so its scaled form needs one congruence, and ⟨F₀, dY_p⟩ = ⟨RᵀF₀R, G − η Rᵀrd R − RᵀPR⟩ is an
 // inner product in the scaled space (no cancellation, no second direction).
 void Solver::first_direction(double eta, double rtau) {
-  const auto ts = Clock::now();
   p_ = rhs_;
-  schur_->solve(p_);
-  t_factor_ += seconds_since(ts);
+  timed_solve(p_);
   double f0y = 0;
   for (auto& b : psd_) {
     b.dZ.setZero(b.n, b.n);
@@ -1001,10 +1003,9 @@ void Solver::save_best(double err) {
   best_lpz_ = lp_.z;
 }
 
-// Frees what only the iterations use (every matrix of a block but the iterate, the Schur
-// complement), so that the
-// result's copies and the DIMACS errors do not add to the peak: the iterate (Y, Z, x, τ), the
-// best one and the certificates' data stay.
+// Frees what only the iterations use (every matrix of a block but the iterate, and the Schur
+// complement), so that the result's copies and the DIMACS errors do not add to the peak: the
+// iterate (Y, Z, x, τ), the best one and the certificates' data stay.
 void Solver::release_workspace() {
   for (auto& b : psd_)
     for (Mat* m : {&b.F0, &b.Ly, &b.Lz, &b.R, &b.W, &b.rd, &b.rdt, &b.F0t, &b.Qz, &b.Qt, &b.dYt, &b.dZt, &b.dY,
