@@ -34,11 +34,12 @@ install(TARGETS trailercert-sdp EXPORT trailercertTargets RUNTIME DESTINATION ${
 # libraries (cholmod, amd, camd, colamd, ccolamd, suitesparseconfig, libgomp) and libstdc++ was
 # a fifth of such a run.  Where Debian ships the archives (libsuitesparse-dev, GCC's libgomp.a),
 # they are linked in statically; --as-needed then drops the shared CHOLMOD the solver library
-# names.  METIS (no archive in Debian), BLAS and LAPACK stay shared, as for the peers.  The
+# names.  METIS (no archive in Debian), BLAS and LAPACK stay shared, opened on first use (below).  The
 # library target trailercert::sdp itself, and so find_package users, link as before.  Only when
 # the solver library is itself static (a shared one would bring its own libstdc++ and CHOLMOD:
 # two C++ runtimes in one process), with GCC, and not under the sanitizers.
 option(TRAILERCERT_STATIC_SDP_TOOL "Link trailercert-sdp statically against SuiteSparse, libgomp and the C++ runtime" ON)
+option(TRAILERCERT_LAZY_SDP_LIBRARIES "With the static trailercert-sdp: open BLAS, LAPACK and METIS on first use" ON)
 get_target_property(sdp_library_type trailercert_sdp TYPE)
 if(TRAILERCERT_STATIC_SDP_TOOL AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT TRAILERCERT_SANITIZE
    AND sdp_library_type STREQUAL "STATIC_LIBRARY")
@@ -57,8 +58,42 @@ if(TRAILERCERT_STATIC_SDP_TOOL AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT 
   find_package(Threads)
   if(static_found AND TRAILERCERT_METIS_LIBRARY AND IS_ABSOLUTE "${gomp_archive}" AND EXISTS "${gomp_archive}"
      AND Threads_FOUND)
-    target_link_libraries(trailercert-sdp PRIVATE ${static_archives} ${TRAILERCERT_METIS_LIBRARY} LAPACK::LAPACK
-                          BLAS::BLAS "${gomp_archive}" Threads::Threads ${CMAKE_DL_LIBS})
+    # BLAS, LAPACK and METIS bound lazily (lazy_libraries.cpp says why): opened by soname on
+    # first use, so that small problems never load them.  Needs each as one shared library with
+    # a soname; otherwise they are linked as usual.
+    set(lazy_sonames "")
+    foreach(lib IN ITEMS "${BLAS_LIBRARIES}" "${LAPACK_LIBRARIES}" "${TRAILERCERT_METIS_LIBRARY}")
+      list(GET lib 0 first)  # LAPACK_LIBRARIES lists liblapack, then the BLAS again
+      set(soname "")
+      if(CMAKE_OBJDUMP AND EXISTS "${first}")
+        execute_process(COMMAND ${CMAKE_OBJDUMP} -p "${first}" OUTPUT_VARIABLE dynamic_section ERROR_QUIET)
+        if(dynamic_section MATCHES "SONAME +([^ \n]+)")
+          set(soname "${CMAKE_MATCH_1}")
+        endif()
+      endif()
+      list(APPEND lazy_sonames "${soname}")
+    endforeach()
+    list(GET lazy_sonames 0 blas_soname)
+    list(GET lazy_sonames 1 lapack_soname)
+    list(GET lazy_sonames 2 metis_soname)
+    if(TRAILERCERT_LAZY_SDP_LIBRARIES AND blas_soname AND lapack_soname AND metis_soname)
+      # An object library, not an archive: its definitions must be in the link before the static
+      # CHOLMOD that calls them, whatever the order of the link line.  tests/cli links it too.
+      add_library(trailercert_sdp_lazy_libraries OBJECT trailercert-sdp/lazy_libraries.cpp)
+      target_compile_definitions(trailercert_sdp_lazy_libraries PRIVATE TRAILERCERT_LAZY_BLAS="${blas_soname}"
+                                 TRAILERCERT_LAZY_LAPACK="${lapack_soname}" TRAILERCERT_LAZY_METIS="${metis_soname}")
+      target_link_libraries(trailercert_sdp_lazy_libraries INTERFACE ${CMAKE_DL_LIBS})
+      trailercert_use_build_flags(trailercert_sdp_lazy_libraries)
+      set(eager_libraries trailercert_sdp_lazy_libraries)
+      message(STATUS "trailercert-sdp: ${blas_soname}, ${lapack_soname} and ${metis_soname} opened on first use")
+      # tests/cli checks the trampolines, linked as here.
+      set_property(GLOBAL PROPERTY TRAILERCERT_SDP_TOOL_LAZY "${blas_soname};${lapack_soname};${metis_soname}")
+      set_property(GLOBAL PROPERTY TRAILERCERT_SDP_TOOL_ARCHIVES ${static_archives} "${gomp_archive}" Threads::Threads)
+    else()
+      set(eager_libraries ${TRAILERCERT_METIS_LIBRARY} LAPACK::LAPACK BLAS::BLAS)
+    endif()
+    target_link_libraries(trailercert-sdp PRIVATE ${static_archives} ${eager_libraries} "${gomp_archive}"
+                          Threads::Threads ${CMAKE_DL_LIBS})
     target_link_options(trailercert-sdp PRIVATE -static-libstdc++ -static-libgcc LINKER:--as-needed)
     message(STATUS "trailercert-sdp: SuiteSparse, libgomp and libstdc++ linked statically")
     set_property(GLOBAL PROPERTY TRAILERCERT_SDP_TOOL_STATIC ON)  # tests/cli checks the result

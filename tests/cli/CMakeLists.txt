@@ -23,4 +23,23 @@ if(sdp_tool_static)
     COMMAND sh -c "[ -x \"$1\" ] || exit 1; ldd \"$1\" | grep -E 'cholmod|amd|suitesparse|libstdc|libgomp' && exit 1; exit 0" sh $<TARGET_FILE:trailercert-sdp>)
   set_tests_properties(SdpExecutable.LoadsNoSharedSuiteSparseOrCxxRuntime PROPERTIES LABELS "cli")
 endif()
+# BLAS, LAPACK and METIS bound lazily (tools/trailercert-sdp/lazy_libraries.cpp): none of them
+# loaded at start-up, and the trampolines, linked as in the tool, forward to the real routines.
+get_property(sdp_tool_lazy GLOBAL PROPERTY TRAILERCERT_SDP_TOOL_LAZY)
+if(sdp_tool_lazy)
+  add_test(NAME SdpExecutable.LoadsNoBlasLapackOrMetisAtStartUp
+    COMMAND sh -c "[ -x \"$1\" ] || exit 1; ldd \"$1\" | grep -E 'blas|lapack|metis|gfortran' && exit 1; exit 0" sh $<TARGET_FILE:trailercert-sdp>)
+  set_tests_properties(SdpExecutable.LoadsNoBlasLapackOrMetisAtStartUp PROPERTIES LABELS "cli")
+  list(GET sdp_tool_lazy 0 blas_soname)
+  list(GET sdp_tool_lazy 1 lapack_soname)
+  list(GET sdp_tool_lazy 2 metis_soname)
+  get_property(sdp_tool_archives GLOBAL PROPERTY TRAILERCERT_SDP_TOOL_ARCHIVES)
+  trailercert_add_test(test_lazy_libraries
+    SOURCES test_lazy_libraries.cpp
+    LIBS trailercert_sdp_lazy_libraries ${sdp_tool_archives} Eigen3::Eigen
+    LABELS "cli;fast")
+  target_compile_definitions(test_lazy_libraries PRIVATE TRAILERCERT_LAZY_BLAS="${blas_soname}"
+                             TRAILERCERT_LAZY_LAPACK="${lapack_soname}" TRAILERCERT_LAZY_METIS="${metis_soname}")
+  target_link_options(test_lazy_libraries PRIVATE LINKER:--as-needed)
+endif()
 set_property(GLOBAL APPEND PROPERTY TRAILERCERT_FAST_TEST_TARGETS trailercert-sdp)  # see fast_tests
