@@ -21,7 +21,14 @@ function(trailercert_add_test name)
   if(T_ENVIRONMENT)
     set(environment ENVIRONMENT "${T_ENVIRONMENT}")
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" COST ${cost} ${environment} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} PROPERTIES COST ${cost} ${environment} DISCOVERY_TIMEOUT 60)
+  # The labels are set by a script of our own, run after the discovered tests are included:
+  # gtest_discover_tests flattens its PROPERTIES into one list of names and values, so a second
+  # label ("cli;slow") became a property name and the test kept only its first label.
+  set(label_script "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
+  file(WRITE "${label_script}"
+       "if(${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${T_LABELS}\")\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${label_script}")
   if("fast" IN_LIST T_LABELS)
     set_property(GLOBAL APPEND PROPERTY TRAILERCERT_FAST_TEST_TARGETS ${name})
   endif()

@@ -59,24 +59,39 @@ if(TRAILERCERT_STATIC_SDP_TOOL AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT 
   if(static_found AND TRAILERCERT_METIS_LIBRARY AND IS_ABSOLUTE "${gomp_archive}" AND EXISTS "${gomp_archive}"
      AND Threads_FOUND)
     # BLAS, LAPACK and METIS bound lazily (lazy_libraries.cpp says why): opened by soname on
-    # first use, so that small problems never load them.  Needs each as one shared library with
-    # a soname; otherwise they are linked as usual.
-    set(lazy_sonames "")
-    foreach(lib IN ITEMS "${BLAS_LIBRARIES}" "${LAPACK_LIBRARIES}" "${TRAILERCERT_METIS_LIBRARY}")
-      list(GET lib 0 first)  # LAPACK_LIBRARIES lists liblapack, then the BLAS again
-      set(soname "")
-      if(CMAKE_OBJDUMP AND EXISTS "${first}")
-        execute_process(COMMAND ${CMAKE_OBJDUMP} -p "${first}" OUTPUT_VARIABLE dynamic_section ERROR_QUIET)
-        if(dynamic_section MATCHES "SONAME +([^ \n]+)")
-          set(soname "${CMAKE_MATCH_1}")
+    # first use, so that small problems never load them.  Only when BLAS is one shared library,
+    # LAPACK one more (FindLAPACK lists the BLAS after it), METIS one, each with a soname (read
+    # by objdump); a BLAS split over several libraries (MKL, BLIS with libflame) is linked as usual.
+    set(blas_soname "")
+    set(lapack_soname "")
+    set(metis_soname "")
+    if(TRAILERCERT_LAZY_SDP_LIBRARIES AND CMAKE_OBJDUMP)
+      function(trailercert_soname library out)
+        set(soname "")
+        if(library MATCHES "\\.so" AND EXISTS "${library}")
+          execute_process(COMMAND ${CMAKE_OBJDUMP} -p "${library}" OUTPUT_VARIABLE dynamic_section ERROR_QUIET)
+          if(dynamic_section MATCHES "SONAME +([^ \n]+)")
+            set(soname "${CMAKE_MATCH_1}")
+          endif()
         endif()
+        set(${out} "${soname}" PARENT_SCOPE)
+      endfunction()
+      set(lapack_own "${LAPACK_LIBRARIES}")
+      if(BLAS_LIBRARIES)
+        list(REMOVE_ITEM lapack_own ${BLAS_LIBRARIES})
       endif()
-      list(APPEND lazy_sonames "${soname}")
-    endforeach()
-    list(GET lazy_sonames 0 blas_soname)
-    list(GET lazy_sonames 1 lapack_soname)
-    list(GET lazy_sonames 2 metis_soname)
-    if(TRAILERCERT_LAZY_SDP_LIBRARIES AND blas_soname AND lapack_soname AND metis_soname)
+      list(LENGTH BLAS_LIBRARIES blas_count)
+      list(LENGTH lapack_own lapack_count)
+      if(blas_count EQUAL 1 AND lapack_count EQUAL 1)
+        trailercert_soname("${BLAS_LIBRARIES}" blas_soname)
+        trailercert_soname("${lapack_own}" lapack_soname)
+        trailercert_soname("${TRAILERCERT_METIS_LIBRARY}" metis_soname)
+      endif()
+      if(NOT (blas_soname AND lapack_soname AND metis_soname))
+        message(STATUS "trailercert-sdp: BLAS (${BLAS_LIBRARIES}), LAPACK (${LAPACK_LIBRARIES}) or METIS is not one shared library with a soname each; linked at start-up")
+      endif()
+    endif()
+    if(blas_soname AND lapack_soname AND metis_soname)
       # An object library, not an archive: its definitions must be in the link before the static
       # CHOLMOD that calls them, whatever the order of the link line.  tests/cli links it too.
       add_library(trailercert_sdp_lazy_libraries OBJECT trailercert-sdp/lazy_libraries.cpp)
@@ -84,11 +99,15 @@ if(TRAILERCERT_STATIC_SDP_TOOL AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT 
                                  TRAILERCERT_LAZY_LAPACK="${lapack_soname}" TRAILERCERT_LAZY_METIS="${metis_soname}")
       target_link_libraries(trailercert_sdp_lazy_libraries INTERFACE ${CMAKE_DL_LIBS})
       trailercert_use_build_flags(trailercert_sdp_lazy_libraries)
+      # Outside LTO: dense_lapack.cpp declares the same routines with their hidden lengths, and
+      # the C routines' two declarations (formally mismatched, equal in the ABI) would stop an
+      # LTO link with -Wlto-type-mismatch.
+      set_property(TARGET trailercert_sdp_lazy_libraries PROPERTY INTERPROCEDURAL_OPTIMIZATION OFF)
       set(eager_libraries trailercert_sdp_lazy_libraries)
       message(STATUS "trailercert-sdp: ${blas_soname}, ${lapack_soname} and ${metis_soname} opened on first use")
       # tests/cli checks the trampolines, linked as here.
       set_property(GLOBAL PROPERTY TRAILERCERT_SDP_TOOL_LAZY "${blas_soname};${lapack_soname};${metis_soname}")
-      set_property(GLOBAL PROPERTY TRAILERCERT_SDP_TOOL_ARCHIVES ${static_archives} "${gomp_archive}" Threads::Threads)
+      set_property(GLOBAL PROPERTY TRAILERCERT_SDP_TOOL_ARCHIVES ${static_archives} "${gomp_archive}")
     else()
       set(eager_libraries ${TRAILERCERT_METIS_LIBRARY} LAPACK::LAPACK BLAS::BLAS)
     endif()

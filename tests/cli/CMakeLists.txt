@@ -3,6 +3,13 @@ trailercert_add_test(test_cli
   LIBS nlohmann_json::nlohmann_json
   LABELS "cli;fast")
 add_dependencies(test_cli trailercert trailercert-check trailercert-sdp)
+trailercert_add_test(test_cli_certify
+  SOURCES test_cli_certify.cpp
+  LIBS nlohmann_json::nlohmann_json
+  LABELS "cli;slow")
+add_dependencies(test_cli_certify trailercert)
+target_compile_definitions(test_cli_certify PRIVATE TRAILERCERT_CLI="$<TARGET_FILE:trailercert>"
+  TRAILERCERT_VEHICLES_DIR="${PROJECT_SOURCE_DIR}/models/vehicles")
 target_compile_definitions(test_cli PRIVATE
   TRAILERCERT_CLI="$<TARGET_FILE:trailercert>"
   TRAILERCERT_CHECK_CLI="$<TARGET_FILE:trailercert-check>"
@@ -34,10 +41,12 @@ if(sdp_tool_lazy)
   list(GET sdp_tool_lazy 1 lapack_soname)
   list(GET sdp_tool_lazy 2 metis_soname)
   get_property(sdp_tool_archives GLOBAL PROPERTY TRAILERCERT_SDP_TOOL_ARCHIVES)
+  find_package(Threads REQUIRED)
+  # Not `fast`: the sanitizer build has no lazy tool, and both builds must list the same fast tests.
   trailercert_add_test(test_lazy_libraries
     SOURCES test_lazy_libraries.cpp
-    LIBS trailercert_sdp_lazy_libraries ${sdp_tool_archives} Eigen3::Eigen
-    LABELS "cli;fast")
+    LIBS trailercert_sdp_lazy_libraries ${sdp_tool_archives} Threads::Threads Eigen3::Eigen
+    LABELS cli)
   target_compile_definitions(test_lazy_libraries PRIVATE TRAILERCERT_LAZY_BLAS="${blas_soname}"
                              TRAILERCERT_LAZY_LAPACK="${lapack_soname}" TRAILERCERT_LAZY_METIS="${metis_soname}")
   target_link_options(test_lazy_libraries PRIVATE LINKER:--as-needed)

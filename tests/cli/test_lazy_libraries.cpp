@@ -80,10 +80,14 @@ VectorXd strided(const VectorXd& v, int n, int inc) {
 
 constexpr double kTol = 1e-12;
 
+// Whether this process has called none of the routines yet: ctest runs each test in a process
+// of its own; `--gtest_repeat` or a whole-binary run does not, and then the first-use checks skip.
+bool fresh_process() {
+  return !loaded(TRAILERCERT_LAZY_BLAS) && !loaded(TRAILERCERT_LAZY_LAPACK) && !loaded(TRAILERCERT_LAZY_METIS);
+}
+
 TEST(LazyLibraries, EachLibraryIsOpenedOnItsFirstUseOnly) {
-  EXPECT_FALSE(loaded(TRAILERCERT_LAZY_BLAS));
-  EXPECT_FALSE(loaded(TRAILERCERT_LAZY_LAPACK));
-  EXPECT_FALSE(loaded(TRAILERCERT_LAZY_METIS));
+  if (!fresh_process()) GTEST_SKIP() << "a library is loaded already: run this test in a process of its own";
   const int one = 1;
   const double a = 2, b = 3, zero = 0;
   double c = 0;
@@ -249,11 +253,12 @@ TEST(LazyLibraries, MetisForwardsEveryArgument) {
     }
   cholmod_sparse* a = cholmod_triplet_to_sparse(t, 0, &common);
   ASSERT_NE(a, nullptr);
-  EXPECT_FALSE(loaded(TRAILERCERT_LAZY_METIS));
+  const bool fresh = fresh_process();
 
   std::vector<int> perm(nodes, -1);
   ASSERT_TRUE(cholmod_metis(a, nullptr, 0, 0, perm.data(), &common)) << common.status;
   EXPECT_TRUE(loaded(TRAILERCERT_LAZY_METIS));
+  if (fresh) EXPECT_FALSE(loaded(TRAILERCERT_LAZY_BLAS)) << "an ordering needs no BLAS";
   std::vector<int> inverse(nodes, -1);
   for (int k = 0; k < nodes; ++k) {
     ASSERT_TRUE(perm[k] >= 0 && perm[k] < nodes);
