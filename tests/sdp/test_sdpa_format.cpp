@@ -167,6 +167,19 @@ TEST(SdpaFormat, ValidateNamesTheRule) {
   EXPECT_NE(p.validate().find("row <= col"), std::string::npos);
   p.entries = {{1, 0, 0, 1, 1.0}, {1, 0, 0, 1, 2.0}};
   EXPECT_NE(p.validate().find("given twice"), std::string::npos);
+  // Out of order (the duplicate check sorts), in a second block and off the diagonal: the
+  // message decodes every field of the packed sort key.
+  p.num_variables = 3;
+  p.c = Eigen::VectorXd::Ones(3);
+  p.blocks = {{BlockKind::psd, 2}, {BlockKind::psd, 5}};
+  p.entries = {{3, 1, 2, 4, 1.0}, {0, 0, 0, 0, 1.0}, {1, 1, 0, 0, 1.0}, {3, 1, 2, 4, -1.0}};
+  EXPECT_NE(p.validate().find("entry (matrix 3, block 1, row 2, col 4) is given twice"), std::string::npos)
+      << p.validate();
+  p.entries.pop_back();
+  EXPECT_EQ(p.validate(), "");
+  p.num_variables = 1;
+  p.c = Eigen::VectorXd::Ones(1);
+  p.blocks = {{BlockKind::psd, 2}};
   p.entries = {{2, 0, 0, 0, 1.0}};
   EXPECT_NE(p.validate().find(".matrix = 2"), std::string::npos);
   p.entries.clear();

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <cstdint>
 #include <tuple>
 
 #include <unistd.h>
@@ -51,30 +52,36 @@ std::string Problem::validate() const {
   for (std::size_t k = 0; k < blocks.size(); ++k)
     if (blocks[k].dim <= 0)
       return "blocks[" + std::to_string(k) + "].dim = " + std::to_string(blocks[k].dim) + " must be >= 1";
-  std::vector<std::tuple<int, int, int, int>> keys;
+  // (matrix, block) and (row, col) packed in two words: the checks above make every field
+  // non-negative, so the packed order is the fields' order, and pairs compare faster than
+  // 4-tuples (thousands of small blocks have hundreds of thousands of entries).
+  using Key = std::pair<std::uint64_t, std::uint64_t>;
+  auto pack = [](int hi, int lo) { return (std::uint64_t(std::uint32_t(hi)) << 32) | std::uint32_t(lo); };
+  std::vector<Key> keys;
   keys.reserve(entries.size());
   for (std::size_t e = 0; e < entries.size(); ++e) {
     const Entry& t = entries[e];
-    const std::string where = "entries[" + std::to_string(e) + "]";
+    const auto where = [e] { return "entries[" + std::to_string(e) + "]"; };  // only for a message
     if (t.matrix < 0 || t.matrix > num_variables)
-      return where + ".matrix = " + std::to_string(t.matrix) + " must be in [0, " + std::to_string(num_variables) + "]";
+      return where() + ".matrix = " + std::to_string(t.matrix) + " must be in [0, " + std::to_string(num_variables) + "]";
     if (t.block < 0 || t.block >= static_cast<int>(blocks.size()))
-      return where + ".block = " + std::to_string(t.block) + " must be in [0, " + std::to_string(blocks.size()) + ")";
+      return where() + ".block = " + std::to_string(t.block) + " must be in [0, " + std::to_string(blocks.size()) + ")";
     const Block& b = blocks[static_cast<std::size_t>(t.block)];
     if (t.row < 0 || t.col < t.row || t.col >= b.dim)
-      return where + " (row " + std::to_string(t.row) + ", col " + std::to_string(t.col) +
+      return where() + " (row " + std::to_string(t.row) + ", col " + std::to_string(t.col) +
              ") must satisfy 0 <= row <= col < " + std::to_string(b.dim);
     if (b.kind == BlockKind::lp && t.row != t.col)
-      return where + " is off the diagonal of LP block " + std::to_string(t.block);
-    if (!std::isfinite(t.value)) return where + ".value = " + shortest(t.value) + " must be finite";
-    keys.emplace_back(t.matrix, t.block, t.row, t.col);
+      return where() + " is off the diagonal of LP block " + std::to_string(t.block);
+    if (!std::isfinite(t.value)) return where() + ".value = " + shortest(t.value) + " must be finite";
+    keys.emplace_back(pack(t.matrix, t.block), pack(t.row, t.col));
   }
-  std::sort(keys.begin(), keys.end());
+  // Entries in (matrix, block, row, col) order, as format_sdpa writes them, need no sort.
+  if (!std::is_sorted(keys.begin(), keys.end())) std::sort(keys.begin(), keys.end());
   auto dup = std::adjacent_find(keys.begin(), keys.end());
   if (dup != keys.end()) {
-    auto [m, k, r, cc] = *dup;
-    return "entry (matrix " + std::to_string(m) + ", block " + std::to_string(k) + ", row " +
-           std::to_string(r) + ", col " + std::to_string(cc) + ") is given twice";
+    const auto [mk, rc] = *dup;
+    return "entry (matrix " + std::to_string(mk >> 32) + ", block " + std::to_string(mk & 0xffffffffu) + ", row " +
+           std::to_string(rc >> 32) + ", col " + std::to_string(rc & 0xffffffffu) + ") is given twice";
   }
   return {};
 }

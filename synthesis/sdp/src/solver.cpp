@@ -22,6 +22,13 @@
 #include "trailercert/sdp.hpp"
 
 namespace trailercert::sdp {
+namespace detail {
+// dimacs_errors without the checks of its arguments, for a problem that solve() has validated
+// and an iterate of the problem's shape (validating again costs a sort of every entry).
+std::array<double, 6> dimacs_errors_of_valid(const Problem& problem, const Eigen::VectorXd& x,
+                                             const std::vector<Eigen::MatrixXd>& Z, const std::vector<Eigen::MatrixXd>& Y);
+}  // namespace detail
+
 
 using detail::Mat;
 using detail::Vec;
@@ -1057,7 +1064,7 @@ void Solver::fill_result(Result& r, Status status, const std::string& message) {
     unpack(Z, lp_.z, 1.0 / tau_, sol.Z);
     sol.x = x_ / tau_;
   }
-  info.dimacs = dimacs_errors(problem_, sol.x, sol.Z, sol.Y);
+  info.dimacs = detail::dimacs_errors_of_valid(problem_, sol.x, sol.Z, sol.Y);  // solve() validated the problem
   info.primal_objective = m_ > 0 ? problem_.c.dot(sol.x) : 0.0;
   double f0y = 0;
   for (const Entry& e : problem_.entries)
@@ -1272,6 +1279,15 @@ std::array<double, 6> dimacs_errors(const Problem& problem, const Vec& x, const 
       throw std::invalid_argument("dimacs_errors: block " + std::to_string(k) + " must be " + std::to_string(n) +
                                   "x" + std::to_string(n));
   }
+  return detail::dimacs_errors_of_valid(problem, x, Z, Y);
+}
+
+namespace detail {
+
+std::array<double, 6> dimacs_errors_of_valid(const Problem& problem, const Vec& x, const std::vector<Mat>& Z,
+                                             const std::vector<Mat>& Y) {
+  const int m = problem.num_variables;
+  const std::size_t nb = problem.blocks.size();
   const double c_norm = m > 0 ? problem.c.lpNorm<Eigen::Infinity>() : 0.0;
   double f0_norm = 0;
   Vec ay = -problem.c;
@@ -1307,6 +1323,8 @@ std::array<double, 6> dimacs_errors(const Problem& problem, const Vec& x, const 
   return {ay.norm() / (1 + c_norm), std::max(0.0, -ymin) / (1 + c_norm) + 0.0, std::sqrt(rd2) / (1 + f0_norm),
           std::max(0.0, -zmin) / (1 + f0_norm) + 0.0, (cx - f0y) / denom, yz / denom};
 }
+
+}  // namespace detail
 
 Result solve(const Problem& problem, const Settings& settings, std::ostream* log) {
   std::string why;
