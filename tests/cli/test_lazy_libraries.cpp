@@ -258,7 +258,9 @@ TEST(LazyLibraries, MetisForwardsEveryArgument) {
   std::vector<int> perm(nodes, -1);
   ASSERT_TRUE(cholmod_metis(a, nullptr, 0, 0, perm.data(), &common)) << common.status;
   EXPECT_TRUE(loaded(TRAILERCERT_LAZY_METIS));
-  if (fresh) EXPECT_FALSE(loaded(TRAILERCERT_LAZY_BLAS)) << "an ordering needs no BLAS";
+  if (fresh) {
+    EXPECT_FALSE(loaded(TRAILERCERT_LAZY_BLAS)) << "an ordering needs no BLAS";
+  }
   std::vector<int> inverse(nodes, -1);
   for (int k = 0; k < nodes; ++k) {
     ASSERT_TRUE(perm[k] >= 0 && perm[k] < nodes);
