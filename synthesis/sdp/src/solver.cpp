@@ -22,14 +22,6 @@
 #include "trailercert/sdp.hpp"
 
 namespace trailercert::sdp {
-namespace detail {
-// dimacs_errors without the checks of its arguments, for a problem that solve() has validated
-// and an iterate of the problem's shape (validating again costs a sort of every entry).
-std::array<double, 6> dimacs_errors_of_valid(const Problem& problem, const Eigen::VectorXd& x,
-                                             const std::vector<Eigen::MatrixXd>& Z, const std::vector<Eigen::MatrixXd>& Y);
-}  // namespace detail
-
-
 using detail::Mat;
 using detail::Vec;
 
@@ -90,6 +82,50 @@ std::string Info::FullReport() const {
 }
 
 namespace {
+
+// dimacs_errors without the checks of its arguments, for a problem that solve() has validated
+// and an iterate of the problem's shape (validating again costs a sort of every entry).
+std::array<double, 6> dimacs_errors_of_valid(const Problem& problem, const Vec& x, const std::vector<Mat>& Z,
+                                             const std::vector<Mat>& Y) {
+  const int m = problem.num_variables;
+  const std::size_t nb = problem.blocks.size();
+  const double c_norm = m > 0 ? problem.c.lpNorm<Eigen::Infinity>() : 0.0;
+  double f0_norm = 0;
+  Vec ay = -problem.c;
+  std::vector<Mat> rd(nb);
+  for (std::size_t k = 0; k < nb; ++k) rd[k] = -Z[k];
+  double f0y = 0;
+  for (const Entry& e : problem.entries) {
+    const auto k = static_cast<std::size_t>(e.block);
+    const double yv = (e.row == e.col ? 1.0 : 2.0) * e.value * Y[k](e.row, e.col);
+    const double coeff = e.matrix == 0 ? -1.0 : x[e.matrix - 1];
+    rd[k](e.row, e.col) += coeff * e.value;
+    if (e.row != e.col) rd[k](e.col, e.row) += coeff * e.value;
+    if (e.matrix == 0) {
+      f0y += yv;
+      f0_norm = std::max(f0_norm, std::fabs(e.value));
+    } else {
+      ay[e.matrix - 1] += yv;
+    }
+  }
+  double rd2 = 0, yz = 0, ymin = 0, zmin = 0;
+  for (std::size_t k = 0; k < nb; ++k) {
+    rd2 += rd[k].squaredNorm();
+    yz += (Y[k].array() * Z[k].array()).sum();
+    auto lmin = [](const Mat& M) {
+      Eigen::SelfAdjointEigenSolver<Mat> es(0.5 * (M + M.transpose()), Eigen::EigenvaluesOnly);
+      return es.eigenvalues()[0];
+    };
+    ymin = std::min(ymin, lmin(Y[k]));
+    zmin = std::min(zmin, lmin(Z[k]));
+  }
+  const double cx = m > 0 ? problem.c.dot(x) : 0.0;
+  const double denom = 1 + std::fabs(cx) + std::fabs(f0y);
+  return {ay.norm() / (1 + c_norm), std::max(0.0, -ymin) / (1 + c_norm) + 0.0, std::sqrt(rd2) / (1 + f0_norm),
+          std::max(0.0, -zmin) / (1 + f0_norm) + 0.0, (cx - f0y) / denom, yz / denom};
+}
+
+
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
@@ -1064,7 +1100,7 @@ void Solver::fill_result(Result& r, Status status, const std::string& message) {
     unpack(Z, lp_.z, 1.0 / tau_, sol.Z);
     sol.x = x_ / tau_;
   }
-  info.dimacs = detail::dimacs_errors_of_valid(problem_, sol.x, sol.Z, sol.Y);  // solve() validated the problem
+  info.dimacs = dimacs_errors_of_valid(problem_, sol.x, sol.Z, sol.Y);  // solve() validated the problem
   info.primal_objective = m_ > 0 ? problem_.c.dot(sol.x) : 0.0;
   double f0y = 0;
   for (const Entry& e : problem_.entries)
@@ -1279,52 +1315,8 @@ std::array<double, 6> dimacs_errors(const Problem& problem, const Vec& x, const 
       throw std::invalid_argument("dimacs_errors: block " + std::to_string(k) + " must be " + std::to_string(n) +
                                   "x" + std::to_string(n));
   }
-  return detail::dimacs_errors_of_valid(problem, x, Z, Y);
+  return dimacs_errors_of_valid(problem, x, Z, Y);
 }
-
-namespace detail {
-
-std::array<double, 6> dimacs_errors_of_valid(const Problem& problem, const Vec& x, const std::vector<Mat>& Z,
-                                             const std::vector<Mat>& Y) {
-  const int m = problem.num_variables;
-  const std::size_t nb = problem.blocks.size();
-  const double c_norm = m > 0 ? problem.c.lpNorm<Eigen::Infinity>() : 0.0;
-  double f0_norm = 0;
-  Vec ay = -problem.c;
-  std::vector<Mat> rd(nb);
-  for (std::size_t k = 0; k < nb; ++k) rd[k] = -Z[k];
-  double f0y = 0;
-  for (const Entry& e : problem.entries) {
-    const auto k = static_cast<std::size_t>(e.block);
-    const double yv = (e.row == e.col ? 1.0 : 2.0) * e.value * Y[k](e.row, e.col);
-    const double coeff = e.matrix == 0 ? -1.0 : x[e.matrix - 1];
-    rd[k](e.row, e.col) += coeff * e.value;
-    if (e.row != e.col) rd[k](e.col, e.row) += coeff * e.value;
-    if (e.matrix == 0) {
-      f0y += yv;
-      f0_norm = std::max(f0_norm, std::fabs(e.value));
-    } else {
-      ay[e.matrix - 1] += yv;
-    }
-  }
-  double rd2 = 0, yz = 0, ymin = 0, zmin = 0;
-  for (std::size_t k = 0; k < nb; ++k) {
-    rd2 += rd[k].squaredNorm();
-    yz += (Y[k].array() * Z[k].array()).sum();
-    auto lmin = [](const Mat& M) {
-      Eigen::SelfAdjointEigenSolver<Mat> es(0.5 * (M + M.transpose()), Eigen::EigenvaluesOnly);
-      return es.eigenvalues()[0];
-    };
-    ymin = std::min(ymin, lmin(Y[k]));
-    zmin = std::min(zmin, lmin(Z[k]));
-  }
-  const double cx = m > 0 ? problem.c.dot(x) : 0.0;
-  const double denom = 1 + std::fabs(cx) + std::fabs(f0y);
-  return {ay.norm() / (1 + c_norm), std::max(0.0, -ymin) / (1 + c_norm) + 0.0, std::sqrt(rd2) / (1 + f0_norm),
-          std::max(0.0, -zmin) / (1 + f0_norm) + 0.0, (cx - f0y) / denom, yz / denom};
-}
-
-}  // namespace detail
 
 Result solve(const Problem& problem, const Settings& settings, std::ostream* log) {
   std::string why;
