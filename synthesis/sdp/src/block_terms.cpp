@@ -2,9 +2,11 @@
 #include "block_terms.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <cmath>
 #include <type_traits>
+#include <utility>
 
 #include "block_kernels.hpp"
 
@@ -36,10 +38,11 @@ void add_term(const Term& t, double scale, Mat& M) {
 
 namespace {
 
-// f(integral_constant<S>) with S = n(n+1)/2, the svec length of an n×n block, for orders 4–6,
-// whose svec products run column by column with that length fixed; Dynamic, i.e. Eigen's GEMM
-// and GEMV, for orders 7 and 8 (fewer instructions there: 698 M against 791 M for the 64-block
-// 8×8 benchmark) and in Debug builds (the sanitizer run), which instantiate that one alone.
+// f(integral_constant<S>) with S = n(n+1)/2, the svec length of an n×n block, for the orders 4–8
+// of the svec form, so that its column products run with that length fixed; Dynamic for other
+// orders and in Debug builds (the sanitizer run), which instantiate that one alone.  (Eigen's
+// dynamic GEMM of F̃ᵀ K F̃ was faster than fixed columns for 7–8 only while the products were
+// dense; over F̃'s nonzeros the fixed length is faster there too: 35.1 against 38.5 ms.)
 template <class F>
 void with_svec_rows([[maybe_unused]] int n, F&& f) {  // unused in Debug builds
 #ifdef NDEBUG
@@ -47,10 +50,26 @@ void with_svec_rows([[maybe_unused]] int n, F&& f) {  // unused in Debug builds
     case 4: return f(std::integral_constant<int, 10>{});
     case 5: return f(std::integral_constant<int, 15>{});
     case 6: return f(std::integral_constant<int, 21>{});
+    case 7: return f(std::integral_constant<int, 28>{});
+    case 8: return f(std::integral_constant<int, 36>{});
     default: break;
   }
 #endif
   f(std::integral_constant<int, Eigen::Dynamic>{});
+}
+// n for the svec length S = n(n+1)/2.
+constexpr int order_of_svec_length(int s) {
+  int n = 0;
+  while (n * (n + 1) / 2 < s) ++n;
+  return n;
+}
+// (i, j), i ≥ j, of each svec position of an N×N block: the lower triangle column by column.
+template <int N>
+constexpr std::array<std::pair<int, int>, N*(N + 1) / 2> svec_positions() {
+  std::array<std::pair<int, int>, N*(N + 1) / 2> position{};
+  for (int j = 0, p = 0; j < N; ++j)
+    for (int i = j; i < N; ++i, ++p) position[static_cast<std::size_t>(p)] = {i, j};
+  return position;
 }
 // F̃ of the block, its row count fixed at compile time where S is.
 template <int S>
@@ -64,6 +83,24 @@ template <int S>
 auto svec_vector(BlockTerms& b) {
   if constexpr (S == Eigen::Dynamic) return Eigen::Map<Vec>(b.svec_work.data(), b.svec_work.size());
   else return Eigen::Matrix<double, S, 1>();
+}
+
+// The svec form's entries ⟨F̃ₐ, G_c⟩, G = K F̃, for a sparse F̃ (the Lyapunov LMIs' terms fill
+// 15 of the 36 svec entries of an 8×8 block): Σₑ F̃ₐ[rₑ] Gᵀ[c, rₑ] over F̃ₐ's nonzeros e for all
+// c ≥ a at once, as axpys of contiguous pieces of Gᵀ's columns (gt: nt × svec length, column
+// major) into out[c + a·ld].
+void schur_by_rows(const BlockTerms& b, const double* gt, double* out, Eigen::Index ld) {
+  const auto nt = static_cast<Eigen::Index>(b.terms.size());
+  for (Eigen::Index a = 0; a < nt; ++a) {
+    double* row = out + a * ld + a;
+    const Eigen::Index later = nt - a;
+    std::fill(row, row + later, 0.0);
+    for (int e = b.svec_start[static_cast<std::size_t>(a)]; e < b.svec_start[static_cast<std::size_t>(a) + 1]; ++e) {
+      const double v = b.svec_values[static_cast<std::size_t>(e)];
+      const double* g = gt + b.svec_rows[static_cast<std::size_t>(e)] * nt + a;
+      for (Eigen::Index c = 0; c < later; ++c) row[c] += v * g[c];
+    }
+  }
 }
 
 }  // namespace
@@ -114,6 +151,17 @@ void BlockTerms::use_svec() {
       svec_terms(svec_index(n, i, j), static_cast<Eigen::Index>(t)) += (i == j ? 1.0 : std::sqrt(2.0)) * term.value[e];
     }
   }
+  svec_start.assign(1, 0);
+  svec_rows.clear(), svec_values.clear();
+  for (Eigen::Index t = 0; t < svec_terms.cols(); ++t) {
+    for (Eigen::Index p = 0; p < dim; ++p)
+      if (const double v = svec_terms(p, t); v != 0.0) svec_rows.push_back(static_cast<int>(p)), svec_values.push_back(v);
+    svec_start.push_back(static_cast<int>(svec_rows.size()));
+  }
+  // Row by row where F̃ is sparse and the rows are long enough to vectorize (BlockSchur::begin):
+  // the 64-block 8×8 benchmark's 37 terms fill 42 % of F̃, 181 M instructions against 204 M
+  // column by column; tdt-backward-box-1024's 12 terms of a 4×4 block, 250 M against 326 M.
+  svec_by_rows = terms.size() >= 16 && 2 * svec_rows.size() < static_cast<std::size_t>(svec_terms.size());
 }
 
 void BlockTerms::dots(const Mat& M) {
@@ -172,11 +220,12 @@ void BlockSchur::reserve(const BlockTerms& b) {
   const Eigen::Index dim = b.svec_terms.rows();
   if (kron_.rows() < dim) kron_.resize(dim, dim);
   if (kron_terms_.size() < dim * nt) kron_terms_.resize(dim, nt);
+  if (kron_terms_t_.size() < dim * nt) kron_terms_t_.resize(nt, dim);
   if (local_.rows() < nt) local_.resize(nt, nt);
 }
 
 void BlockSchur::release() {
-  kron_.resize(0, 0), kron_terms_.resize(0, 0), local_.resize(0, 0);
+  kron_.resize(0, 0), kron_terms_.resize(0, 0), kron_terms_t_.resize(0, 0), local_.resize(0, 0);
   row_.resize(0);
 }
 
@@ -194,38 +243,73 @@ void BlockSchur::begin(const BlockTerms& b, const Mat& W, Mat& work, Mat& produc
          kron_terms_.size() >= b.svec_terms.size() && "BlockSchur::reserve was not called for this block");
   // K = W ⊛ W, svec(W A W) = K svec(A) for symmetric A:
   //   K[(ij),(kl)] = cᵢⱼ cₖₗ (Wᵢₖ Wⱼₗ + Wᵢₗ Wⱼₖ)/2, c = 1 on the diagonal and √2 off it.
-  const int n = b.n;
-  with_svec_rows(n, [&](auto rows) {
+  with_svec_rows(b.n, [&](auto rows) {
     constexpr int S = decltype(rows)::value;
+    // The order itself at compile time where S is (S = n(n+1)/2), so that K's loops unroll:
+    // they were a quarter of begin() on tdt-backward-box-1024's 4×4 blocks.
+    constexpr int N = S == Eigen::Dynamic ? Eigen::Dynamic : order_of_svec_length(S);
+    const int n = N == Eigen::Dynamic ? b.n : N;
+    const auto w = view<N>(W);
     const auto terms = svec_columns<S>(b);
     const Eigen::Index dim = terms.rows(), nt = terms.cols();
     Eigen::Map<Eigen::Matrix<double, S, S>> kron(kron_.data(), dim, dim);  // kron_: at least dim²
     const double root2 = std::sqrt(2.0);
-    for (int j = 0, p = 0; j < n; ++j)
-      for (int i = j; i < n; ++i, ++p) {
-        const double cij = 0.5 * (i == j ? 1.0 : root2);
-        int q = p;  // from (k, l) = (i, j) on: the upper triangle of K, mirrored
-        for (int l = j; l < n; ++l)
-          for (int k = (l == j ? i : l); k < n; ++k, ++q) {
-            const double c = cij * (k == l ? 1.0 : root2);
-            kron(p, q) = kron(q, p) = c * (W(i, k) * W(j, l) + W(i, l) * W(j, k));
-          }
-      }
-    // K F̃, then ⟨F̃ₐ, K F̃_c⟩ for a ≤ c into local_: by GEMM for orders 7–8, column by column
-    // with the length fixed below (where Eigen's dynamic-size GEMM cost as many instructions as
-    // the sparse routes: 4×4 blocks).
-    Eigen::Map<Eigen::Matrix<double, S, Eigen::Dynamic>> kron_terms(kron_terms_.data(), dim, nt);
-    // Entry (a, c) is stored at (c, a), so that row(a) is a piece of a column.
-    if constexpr (S == Eigen::Dynamic) {
-      kron_terms.noalias() = kron * terms;
-      local_.topLeftCorner(nt, nt).noalias() = kron_terms.transpose() * terms;
+    if constexpr (S != Eigen::Dynamic) {
+      // The same entries over a table of svec positions: constant trip counts, so they unroll.
+      static constexpr auto position = svec_positions<N>();
+      for (int p = 0; p < S; ++p)
+        for (int q = p; q < S; ++q) {
+          const int i = position[p].first, j = position[p].second, k = position[q].first, l = position[q].second;
+          const double c = 0.5 * (i == j ? 1.0 : root2) * (k == l ? 1.0 : root2);
+          kron(p, q) = kron(q, p) = c * (w(i, k) * w(j, l) + w(i, l) * w(j, k));
+        }
     } else {
-      for (Eigen::Index t = 0; t < nt; ++t) kron_terms.col(t).noalias() = kron.lazyProduct(terms.col(t));
-      double* out = local_.data();
-      const Eigen::Index ld = local_.rows();
-      for (Eigen::Index a = 0; a < nt; ++a)
-        for (Eigen::Index c = a; c < nt; ++c) out[c + a * ld] = terms.col(a).dot(kron_terms.col(c));
+      for (int j = 0, p = 0; j < n; ++j)
+        for (int i = j; i < n; ++i, ++p) {
+          const double cij = 0.5 * (i == j ? 1.0 : root2);
+          int q = p;  // from (k, l) = (i, j) on: the upper triangle of K, mirrored
+          for (int l = j; l < n; ++l)
+            for (int k = (l == j ? i : l); k < n; ++k, ++q) {
+              const double c = cij * (k == l ? 1.0 : root2);
+              kron(p, q) = kron(q, p) = c * (w(i, k) * w(j, l) + w(i, l) * w(j, k));
+            }
+        }
     }
+    // G = K F̃ column by column from F̃'s nonzeros (axpys of K's columns), then the entries
+    // ⟨F̃ₐ, G_c⟩ for a ≤ c into local_, which holds entry (a, c) at (c, a) so that row(a) is a
+    // piece of a column.  (Eigen's GEMM of the dense F̃ᵀ K F̃ took 2.5 times the instructions on
+    // the 64-block 8×8 benchmark: its packing dominates at 36 × 37, and it forms both triangles.)
+    Eigen::Map<Eigen::Matrix<double, S, Eigen::Dynamic>> kron_terms(kron_terms_.data(), dim, nt);
+    const int* start = b.svec_start.data();
+    const int* rows_of = b.svec_rows.data();
+    const double* values = b.svec_values.data();
+    for (Eigen::Index t = 0; t < nt; ++t) {
+      auto g = kron_terms.col(t);
+      g.setZero();
+      for (int e = start[t]; e < start[t + 1]; ++e) g.noalias() += values[e] * kron.col(rows_of[e]);
+    }
+    double* const local = local_.data();
+    const Eigen::Index ld = local_.rows();
+    if (!b.svec_by_rows) {
+      // Column by column: a dense dot for a dense F̃_c, a gather over its nonzeros otherwise.
+      for (Eigen::Index c = 0; c < nt; ++c) {
+        const int first = start[c], count = start[c + 1] - first;
+        if (2 * count >= dim) {  // from half the entries on, the vectorized dense dot is cheaper
+          for (Eigen::Index a = 0; a <= c; ++a) local[c + a * ld] = terms.col(c).dot(kron_terms.col(a));
+        } else {
+          for (Eigen::Index a = 0; a <= c; ++a) {
+            const double* g = kron_terms.col(a).data();
+            double sum = 0;
+            for (int e = first; e < first + count; ++e) sum += values[e] * g[rows_of[e]];
+            local[c + a * ld] = sum;
+          }
+        }
+      }
+      return;
+    }
+    Eigen::Map<Mat> kron_terms_t(kron_terms_t_.data(), nt, dim);
+    kron_terms_t = kron_terms.transpose();
+    schur_by_rows(b, kron_terms_t.data(), local, ld);
   });
 }
 

@@ -52,6 +52,12 @@ struct BlockTerms {
   std::vector<Term> terms;
   bool svec = false;
   Mat svec_terms;  // F̃, when svec
+  // F̃'s nonzeros column by column (compressed sparse columns): column t's rows and values are
+  // svec_rows/svec_values[svec_start[t] .. svec_start[t + 1]).  The Schur products take K F̃ by
+  // these (the Lyapunov LMIs' terms fill 15 of the 36 svec entries of an 8×8 block).
+  std::vector<int> svec_start, svec_rows;
+  std::vector<double> svec_values;
+  bool svec_by_rows = false;  // how BlockSchur::begin sums the entries of F̃ᵀ K F̃ (use_svec)
   Vec svec_work;  // svec(M) in dots, F̃ c in add for orders 7–8 and above
   Vec term_values, term_coefs;  // per term: ⟨F_t, M⟩ of dots, the coefficients of add
 
@@ -112,7 +118,8 @@ class BlockSchur {
   const Mat* w_ = nullptr;
   Mat* work_ = nullptr;  // Fₐ W of the rows and full routes
   Mat* product_ = nullptr;  // W Fₐ W of the full route
-  Mat kron_, kron_terms_, local_;  // the svec form's W ⊛ W, K F̃ and F̃ᵀ K F̃ (entry (a, c) at (c, a))
+  Mat kron_, kron_terms_, kron_terms_t_, local_;  // the svec form's W ⊛ W, K F̃, its transpose and
+                                                 // F̃ᵀ K F̃ (entry (a, c) at (c, a))
   Vec row_;  // the current row
 };
 

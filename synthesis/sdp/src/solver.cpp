@@ -3,15 +3,15 @@
 //   primal slack Z = A*(x) − F₀τ,  dual Y,  A(Y)ᵢ = ⟨Fᵢ, Y⟩,  A*(x) = Σ xᵢFᵢ,
 //   residuals rp = A(Y) − cτ,  rd = A*(x) − F₀τ − Z,  rg = ⟨F₀,Y⟩ − cᵀx − κ.
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <iomanip>
 #include <limits>
 #include <ostream>
 #include <sstream>
-#include <tuple>
 #include <type_traits>
 
 #include "block_kernels.hpp"
@@ -214,6 +214,9 @@ double lanczos_min_eigenvalue(const Mat& L, const Mat& delta, double cap) {
   return 0.0;  // not reached
 }
 
+// Variables from which the automatic choice considers the sparse Schur factorization (Settings).
+constexpr int kSparseSchurVariables = 200;
+
 // The largest α ≤ cap with M + αΔ ⪰ 0, M = LLᵀ.  Most blocks do not limit the common step:
 // one Cholesky factorization of M + cap·Δ shows that, and only a block that fails it needs
 // λmin(L⁻¹ΔL⁻ᵀ) — exactly for blocks up to kLanczosSize, by Lanczos above.
@@ -328,9 +331,20 @@ void Solver::setup() {
   // Entries grouped by (block, variable) with one sort: memory and time stay proportional to
   // the number of nonzeros, however many blocks and variables there are.
   std::vector<std::vector<Term>> by_var(psd_.size());
-  std::vector<std::size_t> order;
+  // Sort keys packed into two words, (block, variable) and (col, row), so that the sort compares
+  // integers in place (an index sort through the entries took a tenth of a 64-block solve); and
+  // no sort at all when the entries come in that order already, as written by synthesis.
+  struct Key {
+    std::uint64_t group, position;
+    std::size_t entry;
+    bool operator<(const Key& o) const { return group != o.group ? group < o.group : position < o.position; }
+  };
+  std::vector<Key> order;
   order.reserve(problem_.entries.size());
   auto var_of = [&](const Entry& e) { return e.matrix == 0 ? m_ : e.matrix - 1; };
+  auto pack = [](int high, int low) {
+    return static_cast<std::uint64_t>(static_cast<std::uint32_t>(high)) << 32 | static_cast<std::uint32_t>(low);
+  };
   for (std::size_t i = 0; i < problem_.entries.size(); ++i) {
     const Entry& e = problem_.entries[i];
     if (e.value == 0.0) continue;
@@ -339,33 +353,31 @@ void Solver::setup() {
       lp_.rows[static_cast<std::size_t>(lp_offset[static_cast<std::size_t>(e.block)] + e.row)].emplace_back(var_of(e), e.value);
       continue;
     }
-    order.push_back(i);
+    order.push_back({pack(e.block, var_of(e)), pack(e.col, e.row), i});
   }
-  std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) {
-    const Entry &a = problem_.entries[i], &c = problem_.entries[j];
-    return std::make_tuple(a.block, var_of(a), a.col, a.row) < std::make_tuple(c.block, var_of(c), c.col, c.row);
-  });
+  if (!std::is_sorted(order.begin(), order.end())) std::sort(order.begin(), order.end());
   // One term per run of equal (block, variable), its vectors sized once (thousands of small
   // blocks make this loop a visible part of a solve).
   for (std::size_t begin = 0, end = 0; begin < order.size(); begin = end) {
-    const Entry& first = problem_.entries[order[begin]];
-    for (end = begin; end < order.size(); ++end) {
-      const Entry& e = problem_.entries[order[end]];
-      if (e.block != first.block || var_of(e) != var_of(first)) break;
+    for (end = begin; end < order.size() && order[end].group == order[begin].group; ++end) {
     }
+    const Entry& first = problem_.entries[order[begin].entry];
     auto& terms = by_var[static_cast<std::size_t>(block_index_[static_cast<std::size_t>(first.block)])];
     Term& t = terms.emplace_back();
     t.var = var_of(first);
     const std::size_t upper = end - begin;
     t.row.reserve(upper), t.col.reserve(upper), t.value.reserve(upper), t.half.reserve(upper);
     for (std::size_t k = begin; k < end; ++k) {
-      const Entry& e = problem_.entries[order[k]];  // row ≤ col, each once (Problem's invariants)
+      const Entry& e = problem_.entries[order[k].entry];  // row ≤ col, each once (Problem's invariants)
       t.add_entry(e.row, e.col, e.value);
     }
   }
   for (auto& row : lp_.rows) std::sort(row.begin(), row.end());
 
-  // Each block's routes and svec form (BlockTerms::plan), and the Schur complement's pattern.
+  // Each block's routes and svec form (BlockTerms::plan), and the Schur complement's pattern
+  // where the sparse factorization may be chosen (below 200 variables it is dense in any case).
+  const bool may_be_sparse = settings_.linear_solver == LinearSolver::sparse ||
+                             (settings_.linear_solver == LinearSolver::automatic && m_ >= kSparseSchurVariables);
   std::vector<std::pair<int, int>> pattern;
   for (std::size_t k = 0; k < psd_.size(); ++k) {
     PsdBlock& b = psd_[k];
@@ -375,15 +387,17 @@ void Solver::setup() {
       if (t.var == m_) add_term(t, 1.0, b.F0);
     b.plan();
     block_schur_.reserve(b);
+    if (!may_be_sparse) continue;
     for (std::size_t a = 0; a < b.terms.size(); ++a)
       for (std::size_t c = a; c < b.terms.size(); ++c)
         if (b.terms[a].var < m_ && b.terms[c].var < m_)
           pattern.emplace_back(std::min(b.terms[a].var, b.terms[c].var), std::max(b.terms[a].var, b.terms[c].var));
   }
-  for (const auto& row : lp_.rows)
-    for (std::size_t a = 0; a < row.size(); ++a)
-      for (std::size_t c = a; c < row.size(); ++c)
-        if (row[c].first < m_) pattern.emplace_back(row[a].first, row[c].first);
+  if (may_be_sparse)
+    for (const auto& row : lp_.rows)
+      for (std::size_t a = 0; a < row.size(); ++a)
+        for (std::size_t c = a; c < row.size(); ++c)
+          if (row[c].first < m_) pattern.emplace_back(row[a].first, row[c].first);
   std::sort(pattern.begin(), pattern.end());
   pattern.erase(std::unique(pattern.begin(), pattern.end()), pattern.end());
 
@@ -393,7 +407,7 @@ void Solver::setup() {
   if (settings_.linear_solver == LinearSolver::sparse)
     sparse = true;
   else if (settings_.linear_solver == LinearSolver::automatic)
-    sparse = m_ >= 200 && double(pattern.size()) < settings_.sparse_density_threshold * full_pairs;
+    sparse = m_ >= kSparseSchurVariables && double(pattern.size()) < settings_.sparse_density_threshold * full_pairs;
   schur_ = std::make_unique<detail::SchurSystem>(m_, sparse, pattern);
   sparse_schur_ = schur_->sparse();
   if (schur_->sparse()) {
