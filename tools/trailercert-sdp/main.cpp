@@ -2,6 +2,7 @@
 // `trailercert sdp solve` (docs/cli.md).  It links the solver library, CLI11 and nlohmann-json and
 // nothing else, so it starts as fast as CSDP's and SDPA's executables: tools/benchmarks/sdp.py
 // runs it beside them.
+#include "../trailercert/allocator_policy.hpp"
 #include "../trailercert/sdp_cli.hpp"
 #include "../trailercert/standalone_main.hpp"
 
@@ -10,6 +11,7 @@
 #endif
 
 int main(int argc, char** argv) {
+  trailercert::cli::keep_freed_memory();
   return trailercert::cli::run_standalone(
       "trailercert-sdp: solve a semidefinite program in SDPA sparse format (docs/sdp.md)",
       std::string("trailercert-sdp ") + TRAILERCERT_VERSION, trailercert::cli::configure_sdp_solve, argc, argv);

@@ -3,6 +3,7 @@
 #include <exception>
 #include <iostream>
 
+#include "allocator_policy.hpp"
 #include "cli.hpp"
 #include "trailercert/models/input_error.hpp"
 
@@ -12,6 +13,7 @@
 
 int main(int argc, char** argv) {
   using namespace trailercert;
+  cli::keep_freed_memory();
   CLI::App app{"trailercert: certified path-following control for truck-and-trailer vehicles"};
   app.set_version_flag("--version", std::string("trailercert ") + TRAILERCERT_VERSION);
   app.require_subcommand(1);
