@@ -162,6 +162,38 @@ TEST(BlockTerms, EverySchurRouteAndTheSvecFormMatchTheDefinition) {
   }
 }
 
+// The svec form sums its entries row by row when F̃ is sparse and has many terms (the Lyapunov
+// LMIs' 8×8 blocks: 37 terms filling 42 % of F̃), column by column otherwise: both against the
+// definition, also after plan() has ordered the terms densest first.
+TEST(BlockTerms, TheSvecFormSumsManySparseTermsByRows) {
+  std::mt19937 rng(20261219);
+  for (int n : {4, 5, 6, 7, 8, 9}) {
+    for (double spread : {0.0, 3.0}) {
+      RandomBlock r = random_block(rng, n, 20);
+      const Mat w = random_scaling(rng, n, spread);
+      r.block.use_svec();
+      ASSERT_TRUE(r.block.svec_by_rows) << "n = " << n;
+      expect_schur_entries(r, w, "svec by rows");
+      RandomBlock planned = r;
+      planned.block.plan();
+      planned.block.use_svec();
+      ASSERT_TRUE(planned.block.svec_by_rows);
+      for (std::size_t t = 0; t < planned.block.terms.size(); ++t)
+        planned.dense[t] = r.dense[static_cast<std::size_t>(planned.block.terms[t].var)];
+      expect_schur_entries(planned, w, "svec by rows, planned");
+      // Dense terms, or too few: column by column.
+      RandomBlock dense = random_block(rng, n, 20, true);
+      dense.block.use_svec();
+      ASSERT_FALSE(dense.block.svec_by_rows);
+      expect_schur_entries(dense, w, "svec dense");
+      RandomBlock few = random_block(rng, n, 15);
+      few.block.use_svec();
+      ASSERT_FALSE(few.block.svec_by_rows);
+      expect_schur_entries(few, w, "svec, 15 terms");
+    }
+  }
+}
+
 TEST(BlockTerms, PlanOrdersDensestFirstAndPicksTheCheapRoutes) {
   std::mt19937 rng(7);
   RandomBlock r = random_block(rng, 30, 12);

@@ -2,7 +2,9 @@
 // variables, infeasibility certificates, the dense and sparse Schur paths, settings, statuses.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
+#include <tuple>
 
 #include "sdp_test_support.hpp"
 #include "trailercert/sdp.hpp"
@@ -95,8 +97,8 @@ TEST(SdpSolver, LargeBlocksOnBothRoutesReachThePlantedOptimum) {
 }
 
 // Blocks of order 4–8 with dense Fᵢ take the svec form (F̃ᵀ(W ⊛ W)F̃ for their Schur entries,
-// F̃ products for A and A*: with the svec length fixed for 4–6, by GEMM for 7–8); 3 stays on
-// the sparse routes, in the same problem.
+// F̃ products for A and A*, with the svec length fixed in Release builds); 3 stays on the sparse
+// routes, in the same problem.
 TEST(SdpSolver, SvecBlocksReachThePlantedOptimum) {
   for (unsigned seed = 21; seed <= 23; ++seed) {
     Planted t = planted(seed, {5, 7, 8, 3, 4}, 2, 15);
@@ -109,6 +111,42 @@ TEST(SdpSolver, SvecBlocksReachThePlantedOptimum) {
     EXPECT_GE(min_eigenvalue(r.solution.Z), -1e-12);
     // A wrong Schur complement stalls (a mutated W ⊛ W ends in numerical-error) or takes many more steps.
     EXPECT_LE(r.info.iterations, 30) << seed;
+  }
+}
+
+// The solver groups the entries by (block, variable) itself, and skips that sort when they come
+// in order (as synthesis writes them): the same problem with its entries shuffled or sorted must
+// give the same iterates, bit for bit, on every kind of block.
+TEST(SdpSolver, TheOrderOfTheEntriesDoesNotChangeTheResult) {
+  Planted t = planted(31, {8, 5, 3, 1}, 3, 12);
+  const int m = t.problem.num_variables;
+  auto key = [m](const Entry& e) { return std::make_tuple(e.block, e.matrix == 0 ? m : e.matrix - 1, e.col, e.row); };
+  Problem shuffled = t.problem, in_order = t.problem;
+  std::mt19937 rng(5);
+  std::shuffle(shuffled.entries.begin(), shuffled.entries.end(), rng);
+  std::sort(in_order.entries.begin(), in_order.entries.end(),
+            [&](const Entry& a, const Entry& b) { return key(a) < key(b); });
+  auto same_order = [&](const Problem& p) {
+    for (std::size_t i = 0; i < p.entries.size(); ++i)
+      if (key(p.entries[i]) != key(t.problem.entries[i])) return false;
+    return true;
+  };
+  ASSERT_FALSE(same_order(shuffled));
+  ASSERT_FALSE(same_order(in_order));  // planted() writes variable by variable, not block by block
+  const Result a = solve(t.problem);
+  ASSERT_EQ(a.info.status, Status::solved) << a.info.FullReport();
+  for (const Problem* p : {&shuffled, &in_order}) {
+    const Result b = solve(*p);
+    EXPECT_EQ(a.info.iterations, b.info.iterations);
+    EXPECT_EQ(a.info.primal_objective, b.info.primal_objective);
+    // ⟨F₀, Y⟩ is summed over the entries as given, so only its rounding may differ.
+    EXPECT_NEAR(a.info.dual_objective, b.info.dual_objective, 1e-14 * (1 + std::fabs(a.info.dual_objective)));
+    EXPECT_EQ(a.solution.x, b.solution.x);
+    ASSERT_EQ(a.solution.Y.size(), b.solution.Y.size());
+    for (std::size_t k = 0; k < a.solution.Y.size(); ++k) {
+      EXPECT_EQ(a.solution.Y[k], b.solution.Y[k]) << "block " << k;
+      EXPECT_EQ(a.solution.Z[k], b.solution.Z[k]) << "block " << k;
+    }
   }
 }
 
