@@ -348,11 +348,35 @@ Eigen::Map<const Vec> BlockSchur::route_row(std::size_t a) {
       return;
     }
     auto work = view<N>(*work_);  // Fₐ W
-    work.setZero();
-    for (std::size_t e = 0; e < ta.value.size(); ++e) {
-      const int i = ta.row[e], j = ta.col[e];
-      work.row(i) += ta.value[e] * w.row(j);
-      if (i != j) work.row(j) += ta.value[e] * w.row(i);
+    bool by_columns = false;
+    if constexpr (N == Eigen::Dynamic) by_columns = ta.nonzeros >= 2 * n;
+    if (by_columns) {
+      // Fₐ W = (W Fₐ)ᵀ (both symmetric), W Fₐ formed column by column as axpys of W's columns,
+      // or by one product with the dense Fₐ where it is half full and BLAS takes the block.
+      // Row updates of the column-major Fₐ W run scalar and strided (14 % of gpp100's solve);
+      // the transpose costs n², which pays from about n nonzeros on (arch0's sparser terms
+      // took 15 % longer by columns).
+      auto wf = view<N>(*product_);
+      if (2 * ta.nonzeros >= n * n && n >= kLapackOrder) {
+        work.setZero();
+        add_term(ta, 1.0, *work_);
+        product<N, false, false>(w, work, wf);
+      } else {
+        wf.setZero();
+        for (std::size_t e = 0; e < ta.value.size(); ++e) {
+          const int i = ta.row[e], j = ta.col[e];
+          wf.col(j) += ta.value[e] * w.col(i);
+          if (i != j) wf.col(i) += ta.value[e] * w.col(j);
+        }
+      }
+      work = wf.transpose();
+    } else {
+      work.setZero();
+      for (std::size_t e = 0; e < ta.value.size(); ++e) {
+        const int i = ta.row[e], j = ta.col[e];
+        work.row(i) += ta.value[e] * w.row(j);
+        if (i != j) work.row(j) += ta.value[e] * w.row(i);
+      }
     }
     if (ta.route == Term::Route::full) {
       auto wfw = view<N>(*product_);
