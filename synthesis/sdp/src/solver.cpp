@@ -12,6 +12,7 @@
 #include <limits>
 #include <ostream>
 #include <sstream>
+#include <string>
 #include <type_traits>
 
 #include "block_kernels.hpp"
@@ -213,6 +214,11 @@ double lanczos_min_eigenvalue(const Mat& L, const Mat& delta, double cap) {
   }
   return 0.0;  // not reached
 }
+
+// Iterations without progress after which a solve stops (with the best iterate it has seen).
+// 5: on the 28 benchmark files no solve that went on ever recovered after more than 2, and
+// the stalled ones (qap6, control3–4, hinf) spent their last 8 iterations for nothing.
+constexpr int kStallIterations = 5;
 
 // Variables from which the automatic choice considers the sparse Schur factorization (Settings).
 constexpr int kSparseSchurVariables = 200;
@@ -1185,15 +1191,15 @@ Result Solver::run() {
       message = "the time limit was reached";
       break;
     }
-    // Stop when the errors have not improved for several iterations.
+    // Stop when the errors have not improved by a tenth for kStallIterations iterations.
     // (An infeasible problem's normalized errors grow as τ → 0; its certificates improve.)
     const double cert = std::min(cert_primal_, cert_dual_);
     const bool cert_progress = cert < 0.9 * best_cert;
     best_cert = std::min(best_cert, cert);
     if (err < 0.9 * previous_err || cert_progress) stalls = 0;
-    else if (++stalls >= 8) {
+    else if (++stalls >= kStallIterations) {
       status = Status::numerical_error;
-      message = "no progress in 8 iterations";
+      message = "no progress in " + std::to_string(kStallIterations) + " iterations";
       break;
     }
     previous_err = std::min(previous_err, err);
