@@ -57,11 +57,16 @@ void with_svec_rows([[maybe_unused]] int n, F&& f) {  // unused in Debug builds
 #endif
   f(std::integral_constant<int, Eigen::Dynamic>{});
 }
-// n for the svec length S = n(n+1)/2.
-constexpr int order_of_svec_length(int s) {
-  int n = 0;
-  while (n * (n + 1) / 2 < s) ++n;
-  return n;
+// n for the svec length S = n(n+1)/2 (Dynamic for Dynamic).
+template <int S>
+constexpr int order_of_svec() {
+  if constexpr (S == Eigen::Dynamic) {
+    return Eigen::Dynamic;
+  } else {
+    int n = 0;
+    while (n * (n + 1) / 2 < S) ++n;
+    return n;
+  }
 }
 // (i, j), i ≥ j, of each svec position of an N×N block: the lower triangle column by column.
 template <int N>
@@ -172,11 +177,14 @@ void BlockTerms::dots(const Mat& M) {
   }
   with_svec_rows(n, [&](auto rows) {
     constexpr int S = decltype(rows)::value;
+    constexpr int N = order_of_svec<S>();
+    const int order = N == Eigen::Dynamic ? n : N;  // a constant where S is: the loops unroll
+    const auto m = view<N>(M);
     const double r = std::sqrt(0.5);
     auto v = svec_vector<S>(*this);
-    for (int j = 0, k = 0; j < n; ++j) {
-      v[k++] = M(j, j);
-      for (int i = j + 1; i < n; ++i) v[k++] = r * (M(i, j) + M(j, i));
+    for (int j = 0, k = 0; j < order; ++j) {
+      v[k++] = m(j, j);
+      for (int i = j + 1; i < order; ++i) v[k++] = r * (m(i, j) + m(j, i));
     }
     const auto ft = svec_columns<S>(*this);
     if constexpr (S == Eigen::Dynamic) term_values.noalias() = ft.transpose() * v;
@@ -203,11 +211,14 @@ void BlockTerms::add(Mat& M) {
       for (Eigen::Index t = 0; t < ft.cols(); ++t)
         if (const double c = term_coefs[t]; c != 0.0) v += c * ft.col(t);
     }
-    for (int j = 0, k = 0; j < n; ++j) {
-      M(j, j) += v[k++];
-      for (int i = j + 1; i < n; ++i, ++k) {
-        M(i, j) += r * v[k];
-        M(j, i) += r * v[k];
+    constexpr int N = order_of_svec<S>();
+    const int order = N == Eigen::Dynamic ? n : N;  // a constant where S is: the loops unroll
+    auto m = view<N>(M);
+    for (int j = 0, k = 0; j < order; ++j) {
+      m(j, j) += v[k++];
+      for (int i = j + 1; i < order; ++i, ++k) {
+        m(i, j) += r * v[k];
+        m(j, i) += r * v[k];
       }
     }
   });
@@ -247,7 +258,7 @@ void BlockSchur::begin(const BlockTerms& b, const Mat& W, Mat& work, Mat& produc
     constexpr int S = decltype(rows)::value;
     // The order itself at compile time where S is (S = n(n+1)/2), so that K's loops unroll:
     // they were a quarter of begin() on tdt-backward-box-1024's 4×4 blocks.
-    constexpr int N = S == Eigen::Dynamic ? Eigen::Dynamic : order_of_svec_length(S);
+    constexpr int N = order_of_svec<S>();
     const int n = N == Eigen::Dynamic ? b.n : N;
     const auto w = view<N>(W);
     const auto terms = svec_columns<S>(b);
