@@ -25,7 +25,7 @@ struct Term {
   std::vector<double> value, half;  // half: the value, halved on the diagonal
   int nonzeros = 0;  // in both triangles
   enum class Route { full, rows, pairs } route = Route::pairs;  // how its Schur row is formed
-  std::vector<int> positions;  // sparse Schur: position of (var, other.var) for later terms
+  std::vector<int> positions;  // where (var, later term's var) adds to the Schur system (Solver::setup)
 
   // Appends the entry (row, col) = (col, row) = value; row ≤ col, each pair at most once.
   void add_entry(int row, int col, double value);

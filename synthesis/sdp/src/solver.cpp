@@ -12,6 +12,7 @@
 #include <limits>
 #include <ostream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 
@@ -416,14 +417,31 @@ void Solver::setup() {
     sparse = m_ >= kSparseSchurVariables && double(pattern.size()) < settings_.sparse_density_threshold * full_pairs;
   schur_ = std::make_unique<detail::SchurSystem>(m_, sparse, pattern);
   sparse_schur_ = schur_->sparse();
-  if (schur_->sparse()) {
-    for (auto& b : psd_)
-      for (std::size_t a = 0; a < b.terms.size(); ++a) {
-        Term& t = b.terms[a];
-        t.positions.clear();
-        for (std::size_t c = a; c < b.terms.size(); ++c)
-          t.positions.push_back(b.terms[c].var < m_ && t.var < m_ ? schur_->position(t.var, b.terms[c].var) : -1);
+  // Where each pair of a block's terms (a, c ≥ a) adds its Schur entry (Term::positions): an
+  // index into CHOLMOD's values or into the dense M's storage, or −1 − i for u[i] (the pairs
+  // with F₀; u[m] = g₀).  Every block has them with a sparse M; with a dense one the svec
+  // blocks do (their T² pairs are held in BlockSchur anyway, and looking up the variables
+  // per pair was a sixteenth of tdt-backward-box-1024's solve), while the other blocks' pairs
+  // may number m² and look the variables up instead.
+  const bool dense_positions = !schur_->sparse() && std::int64_t{m_} * m_ < std::numeric_limits<int>::max();
+  for (auto& b : psd_) {
+    if (!schur_->sparse() && !(dense_positions && b.svec)) continue;
+    for (std::size_t a = 0; a < b.terms.size(); ++a) {
+      Term& t = b.terms[a];
+      t.positions.clear();
+      for (std::size_t c = a; c < b.terms.size(); ++c) {
+        const int i = t.var, j = b.terms[c].var;
+        if (i == m_ || j == m_) t.positions.push_back(-1 - (i == m_ ? j : i));
+        else if (schur_->sparse()) {
+          const int p = schur_->position(i, j);
+          if (p < 0) throw std::logic_error("sdp: a block's pair of variables is missing from the Schur pattern");
+          t.positions.push_back(p);
+        }
+        else t.positions.push_back(std::min(i, j) + std::max(i, j) * m_);
       }
+    }
+  }
+  if (schur_->sparse()) {
     lp_.positions.resize(lp_.rows.size());
     for (std::size_t l = 0; l < lp_.rows.size(); ++l) {
       const auto& row = lp_.rows[l];
@@ -645,15 +663,19 @@ void Solver::assemble_schur() {
   double* values = sparse ? schur_->values() : nullptr;
   Mat& dense = schur_->dense();
   for (auto& b : psd_) {
+    if (sparse || (!b.terms.empty() && !b.terms.front().positions.empty())) {
+      double* out = sparse ? values : dense.data();
+      block_schur_.assemble(b, b.W, b.work, b.G, [&](std::size_t a, std::size_t c, double v) {
+        const int p = b.terms[a].positions[c - a];
+        if (p >= 0) out[p] += v;
+        else u_[-1 - p] += v;
+      });
+      continue;
+    }
     block_schur_.assemble(b, b.W, b.work, b.G, [&](std::size_t a, std::size_t c, double v) {
       const int i = b.terms[a].var, j = b.terms[c].var;
-      if (i == m_ || j == m_) {
-        u_[i == m_ ? j : i] += v;  // u[m] = g₀ when both are F₀
-      } else if (sparse) {
-        values[b.terms[a].positions[c - a]] += v;
-      } else {
-        dense(std::min(i, j), std::max(i, j)) += v;
-      }
+      if (i == m_ || j == m_) u_[i == m_ ? j : i] += v;  // u[m] = g₀ when both are F₀
+      else dense(std::min(i, j), std::max(i, j)) += v;
     });
   }
   for (std::size_t l = 0; l < lp_.rows.size(); ++l) {
