@@ -40,21 +40,22 @@ namespace {
 
 // f(integral_constant<S>) with S = n(n+1)/2, the svec length of an n×n block, for the orders 4–8
 // of the svec form, so that its column products run with that length fixed; Dynamic for other
-// orders and in Debug builds (the sanitizer run), which instantiate that one alone.  (Eigen's
-// dynamic GEMM of F̃ᵀ K F̃ was faster than fixed columns for 7–8 only while the products were
-// dense; over F̃'s nonzeros the fixed length is faster there too: 35.1 against 38.5 ms.)
+// orders.  Debug builds (the sanitizer run) instantiate order 4 and Dynamic only, so that the
+// fixed-size code is sanitized without eight instrumented copies.  (Eigen's dynamic GEMM of
+// F̃ᵀ K F̃ was faster than fixed columns for 7–8 only while the products were dense; over F̃'s
+// nonzeros the fixed length is faster there too: 35.1 against 38.5 ms.)
 template <class F>
-void with_svec_rows([[maybe_unused]] int n, F&& f) {  // unused in Debug builds
-#ifdef NDEBUG
+void with_svec_rows(int n, F&& f) {
   switch (n) {
     case 4: return f(std::integral_constant<int, 10>{});
+#ifdef NDEBUG
     case 5: return f(std::integral_constant<int, 15>{});
     case 6: return f(std::integral_constant<int, 21>{});
     case 7: return f(std::integral_constant<int, 28>{});
     case 8: return f(std::integral_constant<int, 36>{});
+#endif
     default: break;
   }
-#endif
   f(std::integral_constant<int, Eigen::Dynamic>{});
 }
 // n for the svec length S = n(n+1)/2 (Dynamic for Dynamic).
@@ -164,12 +165,14 @@ void BlockTerms::use_svec() {
     svec_start.push_back(static_cast<int>(svec_rows.size()));
   }
   // Row by row where F̃ is sparse and the rows are long enough to vectorize (BlockSchur::begin):
-  // the 64-block 8×8 benchmark's 37 terms fill 42 % of F̃, 181 M instructions against 204 M
-  // column by column; tdt-backward-box-1024's 12 terms of a 4×4 block, 250 M against 326 M.
+  // the 64-block 8×8 benchmark's 37 terms fill 42 % of F̃, 181 M instructions by rows against
+  // 204 M by columns; for tdt-backward-box-1024's 12 terms of a 4×4 block rows took 326 M
+  // against 250 M, hence at least 16 terms.
   svec_by_rows = terms.size() >= 16 && 2 * svec_rows.size() < static_cast<std::size_t>(svec_terms.size());
 }
 
 void BlockTerms::dots(const Mat& M) {
+  assert(M.rows() == n && M.cols() == n);
   term_values.resize(static_cast<Eigen::Index>(terms.size()));
   if (!svec) {
     for (std::size_t t = 0; t < terms.size(); ++t) term_values[static_cast<Eigen::Index>(t)] = dot_term(terms[t], M);
@@ -194,6 +197,7 @@ void BlockTerms::dots(const Mat& M) {
 }
 
 void BlockTerms::add(Mat& M) {
+  assert(M.rows() == n && M.cols() == n);
   if (!svec) {
     for (std::size_t t = 0; t < terms.size(); ++t)
       if (const double c = term_coefs[static_cast<Eigen::Index>(t)]; c != 0.0) add_term(terms[t], c, M);
@@ -251,7 +255,9 @@ void BlockSchur::begin(const BlockTerms& b, const Mat& W, Mat& work, Mat& produc
     return;
   }
   assert(kron_.rows() >= b.svec_terms.rows() && local_.rows() >= static_cast<Eigen::Index>(b.terms.size()) &&
-         kron_terms_.size() >= b.svec_terms.size() && "BlockSchur::reserve was not called for this block");
+         kron_terms_.size() >= b.svec_terms.size() && kron_terms_t_.size() >= b.svec_terms.size() &&
+         "BlockSchur::reserve was not called for this block");
+  assert(b.svec_start.size() == b.terms.size() + 1 && "use_svec was not called after the last change to the terms");
   // K = W ⊛ W, svec(W A W) = K svec(A) for symmetric A:
   //   K[(ij),(kl)] = cᵢⱼ cₖₗ (Wᵢₖ Wⱼₗ + Wᵢₗ Wⱼₖ)/2, c = 1 on the diagonal and √2 off it.
   with_svec_rows(b.n, [&](auto rows) {
@@ -359,26 +365,22 @@ Eigen::Map<const Vec> BlockSchur::route_row(std::size_t a) {
       return;
     }
     auto work = view<N>(*work_);  // Fₐ W
+    // Fₐ W by rows of W (the row updates of a column-major matrix run scalar and strided), or,
+    // in a dynamic-size block for a term of at least 2n nonzeros (n upper entries), as
+    // (W Fₐ)ᵀ (both symmetric) with W Fₐ formed by axpys of W's columns: 14 % of gpp100's
+    // solve ran in those row updates; the transpose costs n², so it pays from about n upper
+    // entries on (arch0's terms have a few, and took 15 % longer by columns).  Not by BLAS for
+    // a dense Fₐ: 5 % faster on gpp100, but a threaded OpenBLAS then rounded it to 3.3e-7
+    // instead of 3.5e-8.
     bool by_columns = false;
     if constexpr (N == Eigen::Dynamic) by_columns = ta.nonzeros >= 2 * n;
     if (by_columns) {
-      // Fₐ W = (W Fₐ)ᵀ (both symmetric), W Fₐ formed column by column as axpys of W's columns,
-      // or by one product with the dense Fₐ where it is half full and BLAS takes the block.
-      // Row updates of the column-major Fₐ W run scalar and strided (14 % of gpp100's solve);
-      // the transpose costs n², which pays from about n nonzeros on (arch0's sparser terms
-      // took 15 % longer by columns).
       auto wf = view<N>(*product_);
-      if (2 * ta.nonzeros >= n * n && n >= kLapackOrder) {
-        work.setZero();
-        add_term(ta, 1.0, *work_);
-        product<N, false, false>(w, work, wf);
-      } else {
-        wf.setZero();
-        for (std::size_t e = 0; e < ta.value.size(); ++e) {
-          const int i = ta.row[e], j = ta.col[e];
-          wf.col(j) += ta.value[e] * w.col(i);
-          if (i != j) wf.col(i) += ta.value[e] * w.col(j);
-        }
+      wf.setZero();
+      for (std::size_t e = 0; e < ta.value.size(); ++e) {
+        const int i = ta.row[e], j = ta.col[e];
+        wf.col(j) += ta.value[e] * w.col(i);
+        if (i != j) wf.col(i) += ta.value[e] * w.col(j);
       }
       work = wf.transpose();
     } else {

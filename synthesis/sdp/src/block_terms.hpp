@@ -58,7 +58,7 @@ struct BlockTerms {
   std::vector<int> svec_start, svec_rows;
   std::vector<double> svec_values;
   bool svec_by_rows = false;  // how BlockSchur::begin sums the entries of F̃ᵀ K F̃ (use_svec)
-  Vec svec_work;  // svec(M) in dots, F̃ c in add for orders 7–8 and above
+  Vec svec_work;  // svec(M) in dots, F̃ c in add where the svec length is not fixed (with_svec_rows)
   Vec term_values, term_coefs;  // per term: ⟨F_t, M⟩ of dots, the coefficients of add
 
   // Orders the terms densest first and chooses each term's route, and the svec form, by their
