@@ -64,6 +64,11 @@ TEST(Compile, TinyProgramEntriesByHand) {
       {1, 0, 0, 0, 1.0}, {1, 1, 0, 0, 1.0},  {2, 0, 1, 1, 1.0}, {2, 1, 0, 0, -1.0}};
   std::sort(expected.begin(), expected.end());
   EXPECT_EQ(sorted_entries(p), expected);
+  // Written in the SDP solver's own order — block, matrix (F₀ first), col, row — so that
+  // neither Problem::validate nor the solver's setup has to sort them.
+  EXPECT_TRUE(std::is_sorted(p.entries.begin(), p.entries.end(), [](const sdp::Entry& a, const sdp::Entry& b) {
+    return std::tie(a.block, a.matrix, a.col, a.row) < std::tie(b.block, b.matrix, b.col, b.row);
+  }));
 }
 
 TEST(Solve, TinyProgramKnownOptimum) {

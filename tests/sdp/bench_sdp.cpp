@@ -49,15 +49,16 @@ Problem lyapunov_lmi(int n, int vertices, unsigned seed) {
       }
     for (int i = 0; i < n; ++i) p.add(np + 1, k, i, i, -1.0);
   }
+  // F₀ first, as lmi::Program::compile writes a block.
   const int last = vertices;
   p.blocks.push_back({BlockKind::psd, n});
+  for (int i = 0; i < n; ++i) p.add(0, last, i, i, 1.0);  // P − I ⪰ 0
   for (int c = 0; c < n; ++c)
     for (int r = 0; r <= c; ++r) p.add(var(r, c), last, r, c, 1.0);
-  for (int i = 0; i < n; ++i) p.add(0, last, i, i, 1.0);  // P − I ⪰ 0
   p.blocks.push_back({BlockKind::psd, n});
+  for (int i = 0; i < n; ++i) p.add(0, last + 1, i, i, -100.0);  // 100 I − P ⪰ 0
   for (int c = 0; c < n; ++c)
     for (int r = 0; r <= c; ++r) p.add(var(r, c), last + 1, r, c, -1.0);
-  for (int i = 0; i < n; ++i) p.add(0, last + 1, i, i, -100.0);  // 100 I − P ⪰ 0
   return p;
 }
 

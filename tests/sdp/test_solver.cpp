@@ -119,8 +119,8 @@ TEST(SdpSolver, SvecBlocksReachThePlantedOptimum) {
 // give the same iterates, bit for bit, on every kind of block.
 TEST(SdpSolver, TheOrderOfTheEntriesDoesNotChangeTheResult) {
   Planted t = planted(31, {8, 5, 3, 1}, 3, 12);
-  const int m = t.problem.num_variables;
-  auto key = [m](const Entry& e) { return std::make_tuple(e.block, e.matrix == 0 ? m : e.matrix - 1, e.col, e.row); };
+  // The solver's order (as lmi::Program::compile writes): by block, matrix (F₀ first), col, row.
+  auto key = [](const Entry& e) { return std::make_tuple(e.block, e.matrix, e.col, e.row); };
   Problem shuffled = t.problem, in_order = t.problem;
   std::mt19937 rng(5);
   std::shuffle(shuffled.entries.begin(), shuffled.entries.end(), rng);

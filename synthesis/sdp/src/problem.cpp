@@ -73,15 +73,16 @@ std::string Problem::validate() const {
     if (b.kind == BlockKind::lp && t.row != t.col)
       return where() + " is off the diagonal of LP block " + std::to_string(t.block);
     if (!std::isfinite(t.value)) return where() + ".value = " + shortest(t.value) + " must be finite";
-    keys.emplace_back(pack(t.matrix, t.block), pack(t.row, t.col));
+    keys.emplace_back(pack(t.block, t.matrix), pack(t.col, t.row));
   }
-  // Entries in (matrix, block, row, col) order, as format_sdpa writes them, need no sort.
+  // The solver's own order, (block, matrix, col, row), in which lmi::Program::compile writes
+  // its entries: such a problem needs no sort here nor in the solver's setup.
   if (!std::is_sorted(keys.begin(), keys.end())) std::sort(keys.begin(), keys.end());
   auto dup = std::adjacent_find(keys.begin(), keys.end());
   if (dup != keys.end()) {
-    const auto [mk, rc] = *dup;
-    return "entry (matrix " + std::to_string(mk >> 32) + ", block " + std::to_string(mk & 0xffffffffu) + ", row " +
-           std::to_string(rc >> 32) + ", col " + std::to_string(rc & 0xffffffffu) + ") is given twice";
+    const auto [bm, cr] = *dup;
+    return "entry (matrix " + std::to_string(bm & 0xffffffffu) + ", block " + std::to_string(bm >> 32) + ", row " +
+           std::to_string(cr & 0xffffffffu) + ", col " + std::to_string(cr >> 32) + ") is given twice";
   }
   return {};
 }

@@ -338,9 +338,10 @@ void Solver::setup() {
   // Entries grouped by (block, variable) with one sort: memory and time stay proportional to
   // the number of nonzeros, however many blocks and variables there are.
   std::vector<std::vector<Term>> by_var(psd_.size());
-  // Sort keys packed into two words, (block, variable) and (col, row), so that the sort compares
+  // Sort keys packed into two words, (block, matrix) and (col, row), so that the sort compares
   // integers in place (an index sort through the entries took a tenth of a 64-block solve); and
-  // no sort at all when the entries come in that order already, as written by synthesis.
+  // no sort at all when the entries come in that order already, as lmi::Program::compile writes
+  // them (F₀ first; plan() orders each block's terms afresh, so the order here is only grouping).
   struct Key {
     std::uint64_t group, position;
     std::size_t entry;
@@ -360,7 +361,7 @@ void Solver::setup() {
       lp_.rows[static_cast<std::size_t>(lp_offset[static_cast<std::size_t>(e.block)] + e.row)].emplace_back(var_of(e), e.value);
       continue;
     }
-    order.push_back({pack(e.block, var_of(e)), pack(e.col, e.row), i});
+    order.push_back({pack(e.block, e.matrix), pack(e.col, e.row), i});
   }
   if (!std::is_sorted(order.begin(), order.end())) std::sort(order.begin(), order.end());
   // One term per run of equal (block, variable), its vectors sized once (thousands of small
