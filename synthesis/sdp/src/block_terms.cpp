@@ -271,25 +271,23 @@ void BlockSchur::begin(const BlockTerms& b, const Mat& W, Mat& work, Mat& produc
     const Eigen::Index dim = terms.rows(), nt = terms.cols();
     Eigen::Map<Eigen::Matrix<double, S, S>> kron(kron_.data(), dim, dim);  // kron_: at least dim²
     const double root2 = std::sqrt(2.0);
+    // K's entries (p, q) and (q, p) for svec positions p = (i, j) and q = (k, l).
+    const auto set_kron = [&](int p, int q, int i, int j, int k, int l) {
+      const double c = 0.5 * (i == j ? 1.0 : root2) * (k == l ? 1.0 : root2);
+      kron(p, q) = kron(q, p) = c * (w(i, k) * w(j, l) + w(i, l) * w(j, k));
+    };
     if constexpr (S != Eigen::Dynamic) {
-      // The same entries over a table of svec positions: constant trip counts, so they unroll.
+      // Over a table of svec positions: constant trip counts, so the loops unroll.
       static constexpr auto position = svec_positions<N>();
       for (int p = 0; p < S; ++p)
-        for (int q = p; q < S; ++q) {
-          const int i = position[p].first, j = position[p].second, k = position[q].first, l = position[q].second;
-          const double c = 0.5 * (i == j ? 1.0 : root2) * (k == l ? 1.0 : root2);
-          kron(p, q) = kron(q, p) = c * (w(i, k) * w(j, l) + w(i, l) * w(j, k));
-        }
+        for (int q = p; q < S; ++q)
+          set_kron(p, q, position[p].first, position[p].second, position[q].first, position[q].second);
     } else {
       for (int j = 0, p = 0; j < n; ++j)
         for (int i = j; i < n; ++i, ++p) {
-          const double cij = 0.5 * (i == j ? 1.0 : root2);
           int q = p;  // from (k, l) = (i, j) on: the upper triangle of K, mirrored
           for (int l = j; l < n; ++l)
-            for (int k = (l == j ? i : l); k < n; ++k, ++q) {
-              const double c = cij * (k == l ? 1.0 : root2);
-              kron(p, q) = kron(q, p) = c * (w(i, k) * w(j, l) + w(i, l) * w(j, k));
-            }
+            for (int k = (l == j ? i : l); k < n; ++k, ++q) set_kron(p, q, i, j, k, l);
         }
     }
     // G = K F̃ column by column from F̃'s nonzeros (axpys of K's columns), then the entries

@@ -2,7 +2,6 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -13,6 +12,7 @@
 
 #include <unistd.h>
 
+#include "entry_order.hpp"
 #include "trailercert/sdp.hpp"
 
 namespace trailercert::sdp {
@@ -52,12 +52,10 @@ std::string Problem::validate() const {
   for (std::size_t k = 0; k < blocks.size(); ++k)
     if (blocks[k].dim <= 0)
       return "blocks[" + std::to_string(k) + "].dim = " + std::to_string(blocks[k].dim) + " must be >= 1";
-  // (matrix, block) and (row, col) packed in two words: the checks above make every field
-  // non-negative, so the packed order is the fields' order, and pairs compare faster than
-  // 4-tuples (thousands of small blocks have hundreds of thousands of entries).
-  using Key = std::pair<std::uint64_t, std::uint64_t>;
-  auto pack = [](int hi, int lo) { return (std::uint64_t(std::uint32_t(hi)) << 32) | std::uint32_t(lo); };
-  std::vector<Key> keys;
+  // Keys in the library's entry order (entry_order.hpp), built after each entry's fields are
+  // checked non-negative: pairs of words compare faster than 4-tuples (thousands of small
+  // blocks have hundreds of thousands of entries).
+  std::vector<detail::EntryKey> keys;
   keys.reserve(entries.size());
   for (std::size_t e = 0; e < entries.size(); ++e) {
     const Entry& t = entries[e];
@@ -73,14 +71,12 @@ std::string Problem::validate() const {
     if (b.kind == BlockKind::lp && t.row != t.col)
       return where() + " is off the diagonal of LP block " + std::to_string(t.block);
     if (!std::isfinite(t.value)) return where() + ".value = " + shortest(t.value) + " must be finite";
-    keys.emplace_back(pack(t.block, t.matrix), pack(t.col, t.row));
+    keys.push_back(detail::entry_key(t));
   }
-  // The solver's own order, (block, matrix, col, row), in which lmi::Program::compile writes
-  // its entries: such a problem needs no sort here nor in the solver's setup.
   if (!std::is_sorted(keys.begin(), keys.end())) std::sort(keys.begin(), keys.end());
   auto dup = std::adjacent_find(keys.begin(), keys.end());
   if (dup != keys.end()) {
-    const auto [bm, cr] = *dup;
+    const auto [bm, cr] = *dup;  // entry_key's layout: (block, matrix), (col, row)
     return "entry (matrix " + std::to_string(bm & 0xffffffffu) + ", block " + std::to_string(bm >> 32) + ", row " +
            std::to_string(cr & 0xffffffffu) + ", col " + std::to_string(cr >> 32) + ") is given twice";
   }

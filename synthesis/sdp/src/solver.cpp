@@ -19,11 +19,13 @@
 #include "block_kernels.hpp"
 #include "block_terms.hpp"
 #include "dense_lapack.hpp"
+#include "entry_order.hpp"
 #include "schur.hpp"
 #include "small_dense.hpp"
 #include "trailercert/sdp.hpp"
 
 namespace trailercert::sdp {
+
 using detail::Mat;
 using detail::Vec;
 
@@ -126,8 +128,6 @@ std::array<double, 6> dimacs_errors_of_valid(const Problem& problem, const Vec& 
   return {ay.norm() / (1 + c_norm), std::max(0.0, -ymin) / (1 + c_norm) + 0.0, std::sqrt(rd2) / (1 + f0_norm),
           std::max(0.0, -zmin) / (1 + f0_norm) + 0.0, (cx - f0y) / denom, yz / denom};
 }
-
-
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
@@ -338,21 +338,18 @@ void Solver::setup() {
   // Entries grouped by (block, variable) with one sort: memory and time stay proportional to
   // the number of nonzeros, however many blocks and variables there are.
   std::vector<std::vector<Term>> by_var(psd_.size());
-  // Sort keys packed into two words, (block, matrix) and (col, row), so that the sort compares
-  // integers in place (an index sort through the entries took a tenth of a 64-block solve); and
-  // no sort at all when the entries come in that order already, as lmi::Program::compile writes
-  // them (F₀ first; plan() orders each block's terms afresh, so the order here is only grouping).
+  // By the library's entry order (entry_order.hpp), whose packed keys compare as integers in
+  // place (an index sort through the entries took a tenth of a 64-block solve), and not sorted
+  // at all when the entries come in it already (plan() orders each block's terms afresh, so
+  // the order here only groups them).
   struct Key {
-    std::uint64_t group, position;
+    detail::EntryKey key;  // key.first: (block, matrix), one term
     std::size_t entry;
-    bool operator<(const Key& o) const { return group != o.group ? group < o.group : position < o.position; }
+    bool operator<(const Key& o) const { return key < o.key; }
   };
   std::vector<Key> order;
   order.reserve(problem_.entries.size());
   auto var_of = [&](const Entry& e) { return e.matrix == 0 ? m_ : e.matrix - 1; };
-  auto pack = [](int high, int low) {
-    return static_cast<std::uint64_t>(static_cast<std::uint32_t>(high)) << 32 | static_cast<std::uint32_t>(low);
-  };
   for (std::size_t i = 0; i < problem_.entries.size(); ++i) {
     const Entry& e = problem_.entries[i];
     if (e.value == 0.0) continue;
@@ -361,14 +358,14 @@ void Solver::setup() {
       lp_.rows[static_cast<std::size_t>(lp_offset[static_cast<std::size_t>(e.block)] + e.row)].emplace_back(var_of(e), e.value);
       continue;
     }
-    order.push_back({pack(e.block, e.matrix), pack(e.col, e.row), i});
+    order.push_back({detail::entry_key(e), i});
   }
   if (!std::is_sorted(order.begin(), order.end())) std::sort(order.begin(), order.end());
   // One term per run of equal (block, variable), its vectors sized once (thousands of small
   // blocks make this loop a visible part of a solve).
   for (std::size_t begin = 0, end = 0; begin < order.size(); begin = end) {
-    for (end = begin; end < order.size() && order[end].group == order[begin].group; ++end) {
-    }
+    end = begin + 1;
+    while (end < order.size() && order[end].key.first == order[begin].key.first) ++end;
     const Entry& first = problem_.entries[order[begin].entry];
     auto& terms = by_var[static_cast<std::size_t>(block_index_[static_cast<std::size_t>(first.block)])];
     Term& t = terms.emplace_back();
