@@ -380,6 +380,12 @@ TEST(SdpSolver, SettingsAreValidated) {
   s.step_fraction = 1.0;
   EXPECT_FALSE(s.IsValid(&why));
   s = {};
+  s.short_step_fraction = 0.995;  // above step_fraction
+  EXPECT_FALSE(s.IsValid(&why));
+  EXPECT_NE(why.find("short_step_fraction = 0.995"), std::string::npos);
+  s.short_step_fraction = s.step_fraction;  // a constant fraction
+  EXPECT_TRUE(s.IsValid(&why)) << why;
+  s = {};
   s.time_limit_seconds = -1;
   EXPECT_FALSE(s.IsValid(&why));
   Problem p;

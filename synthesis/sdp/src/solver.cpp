@@ -62,6 +62,8 @@ bool Settings::IsValid(std::string* reason) const {
     return fail("time_limit_seconds = " + num(time_limit_seconds) + " must be finite and >= 0 (0: none)");
   if (!(step_fraction > 0.5 && step_fraction < 1))
     return fail("step_fraction = " + num(step_fraction) + " must be in (0.5, 1)");
+  if (!(short_step_fraction > 0.5 && short_step_fraction <= step_fraction))
+    return fail("short_step_fraction = " + num(short_step_fraction) + " must be in (0.5, step_fraction]");
   if (!(end_game_tolerance >= 0 && end_game_tolerance < 1))
     return fail("end_game_tolerance = " + num(end_game_tolerance) + " must be in [0, 1)");
   if (!(sparse_density_threshold >= 0 && sparse_density_threshold <= 1))
@@ -221,6 +223,10 @@ double lanczos_min_eigenvalue(const Mat& L, const Mat& delta, double cap) {
 // the stalled ones (qap6, control3–4, hinf) spent their last 8 iterations for nothing.
 constexpr int kStallIterations = 5;
 
+// The largest normalized error at which a direction that has lost its digits starts the end
+// game (run()); above it, the iterate is too far from the optimum for a frozen τ.
+constexpr double kLostDirectionEndGame = 1e-3;
+
 // Variables from which the automatic choice considers the sparse Schur factorization (Settings).
 constexpr int kSparseSchurVariables = 200;
 
@@ -298,6 +304,7 @@ class Solver {
   Vec x_, dx_, rp_, u_, q_, p_, rhs_, saved_dx_;
   double saved_dtau_ = 0, saved_dkappa_ = 0;
   bool fixed_tau_ = false;  // the end game: τ frozen, κ dropped (see run())
+  bool dual_direction_lost_ = false;  // set by direction(): refinement left ‖E1‖ > η‖rp‖
   double den_ = 0, tau_ = 1, kappa_ = 1, dtau_ = 0, dkappa_ = 0, rg_ = 0, mu_ = 1, g0_ = 0;
   double c_norm_ = 0, f0_norm_ = 0;
   // Current objectives and errors (normalized by τ).
@@ -788,11 +795,16 @@ void Solver::direction(double eta, double rtau, bool scaled_needed) {
     if (m_ > 0) refine_in_end_game(eta, e1_ok, scaled_needed);
     return;
   }
+  dual_direction_lost_ = false;
   for (int round = 0; round < 2 && m_ > 0; ++round) {
     direction_products(ay, f0y);
     const Vec e1 = ay - problem_.c * dtau_ + eta * rp_;
     const double e3 = f0y - problem_.c.dot(dx_) - dkappa_ + eta * rg_;
     if (e1.lpNorm<Eigen::Infinity>() <= e1_ok && std::fabs(e3) <= e3_ok) break;
+    // After one correction the direction still does not reduce the dual residual at a full
+    // step (‖E1‖ above η‖rp‖): the embedding's system has lost its digits (run() then starts
+    // the end game).
+    if (round == 1 && e1.lpNorm<Eigen::Infinity>() > eta * rp_.lpNorm<Eigen::Infinity>()) dual_direction_lost_ = true;
     const Vec dx_before = dx_;
     const double dtau_before = dtau_;
     auto [cx, ct] = solve_tau(e1, -e3, 0.0, false);
@@ -1229,7 +1241,10 @@ Result Solver::run() {
     // frozen and κ dropped: the rest is an infeasible-start method on the normalized problem.
     // τ must have settled: a τ still shrinking means an ill-posed problem (an optimum at
     // infinity or no interior), where freezing it would stop progress for good.
-    const bool tau_settled = tau_ >= 0.9 * previous_tau;
+    // A step of at least 0.1 is needed for that to say anything: after a failed direction and a
+    // tiny step τ stands still although it is still on its way to 0 (hinf1: a step of 0.004,
+    // then a frozen τ and an objective gap stuck at 6e-6).
+    const bool tau_settled = tau_ >= 0.9 * previous_tau && last_alpha >= 0.1;
     previous_tau = tau_;
     if (!fixed_tau_ && settings_.end_game_tolerance > 0 && err <= settings_.end_game_tolerance && tau_settled &&
         kappa_ / tau_ <= settings_.end_game_tolerance * (1 + std::fabs(pobj_))) {
@@ -1262,6 +1277,21 @@ Result Solver::run() {
     }
     lp_.g = -lp_.lambda;
     direction(1.0, -tau_ * kappa_, true);
+    // The end game, early: near the optimum, with τ settled, the embedding's direction has lost
+    // its digits (its dual residual would grow, not shrink) before the errors reached
+    // end_game_tolerance.  Taking such a step ruins the iterate (hinf9: ‖rp‖ 5e-8 → 4e-6 →
+    // 3e-2, ending at 5e-5); the end game's direction for the same iterate is still accurate
+    // (hinf9 then reaches 2.5e-9).  Not while τ is still shrinking: freezing it there stops
+    // progress for good (hinf1, qap6: 4e-8 → 6e-6).
+    if (dual_direction_lost_ && !fixed_tau_ && settings_.end_game_tolerance > 0 && err <= kLostDirectionEndGame &&
+        tau_settled) {
+      fixed_tau_ = true;
+      kappa_ = 0;
+      stalls = 0;
+      if (log_ && settings_.verbosity > 0) *log_ << "     end game: tau frozen (the embedding's direction lost its digits)\n";
+      residuals();  // the same rd (τ is unchanged), so the scaled rdt stays valid; μ without τκ
+      direction(1.0, 0.0, true);  // G = −Λ as set above: direction() only reads it
+    }
     symmetrize_direction();
     const double alpha_a = std::min(1.0, max_step());
     double mu_a = (tau_ + alpha_a * dtau_) * (kappa_ + alpha_a * dkappa_);
@@ -1318,7 +1348,17 @@ Result Solver::run() {
       if (centring <= step) restore_direction();
       else step = centring;
     }
-    double alpha = std::min(1.0, settings_.step_fraction * step);
+    // Far from the optimum the fraction to the boundary grows with the step (SDPT3's rule,
+    // 0.9 + 0.09·min(1, α) with the defaults): a short step to the boundary means a direction
+    // that points at it nearby, and going 99 % of the way there leaves the next direction no
+    // room.  Near the optimum (all errors below end_game_tolerance) the full step_fraction: the
+    // last steps must reach feasibility, and with the shorter fraction the graph-partition
+    // tests (no interior) kept shrinking τ, never started the end game and stopped at 2.6e-7.
+    const double fraction =
+        err <= settings_.end_game_tolerance
+            ? settings_.step_fraction
+            : settings_.short_step_fraction + (settings_.step_fraction - settings_.short_step_fraction) * std::min(1.0, step);
+    double alpha = std::min(1.0, fraction * step);
     bool moved = false;
     for (int tries = 0; tries < 30 && alpha > 1e-12; ++tries, alpha *= 0.7)
       if (take_step(alpha)) {
