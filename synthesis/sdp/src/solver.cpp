@@ -924,14 +924,22 @@ void Solver::first_direction(double eta, double rtau) {
   }
   const double cp = m_ > 0 ? problem_.c.dot(p_) : 0.0;
   dtau_ = fixed_tau_ ? 0.0 : (-eta * rg_ + rtau / tau_ - f0y + cp) / (den_ + kappa_ / tau_);
-  dx_ = p_ + q_ * dtau_;
   dkappa_ = fixed_tau_ ? 0.0 : (rtau - kappa_ * dtau_) / tau_;
-  for (auto& b : psd_) {
-    b.dZ += eta * b.rd + dtau_ * b.Qz;
-    b.dZt += eta * b.rdt + dtau_ * b.Qt;
+  if (fixed_tau_) {  // dτ = 0: q and Q are not formed in the end game (prepare_tau_elimination)
+    dx_ = p_;
+    for (auto& b : psd_) {
+      b.dZ += eta * b.rd;
+      b.dZt += eta * b.rdt;
+    }
+  } else {
+    dx_ = p_ + q_ * dtau_;
+    for (auto& b : psd_) {
+      b.dZ += eta * b.rd + dtau_ * b.Qz;
+      b.dZt += eta * b.rdt + dtau_ * b.Qt;
+    }
+    for (int l = 0; l < lp_.n; ++l)
+      for (auto [var, v] : lp_.rows[static_cast<std::size_t>(l)]) lp_.dz[l] += v * (var < m_ ? q_[var] * dtau_ : -dtau_);
   }
-  for (int l = 0; l < lp_.n; ++l)
-    for (auto [var, v] : lp_.rows[static_cast<std::size_t>(l)]) lp_.dz[l] += v * (var < m_ ? q_[var] * dtau_ : -dtau_);
   finish_direction(true);
 }
 
@@ -1261,9 +1269,11 @@ Result Solver::run() {
     assemble_schur();
     const auto tf = Clock::now();
     const bool factored = schur_->factor();
-    if (factored) prepare_tau_elimination();
+    // In the end game dτ = 0: the τ elimination (two solves and three congruences per block,
+    // a sixth of a large block's iteration) is not needed.
+    if (factored && !fixed_tau_) prepare_tau_elimination();
     t_factor_ += seconds_since(tf);
-    if (!factored || !q_.allFinite()) {
+    if (!factored || (!fixed_tau_ && !q_.allFinite())) {
       status = Status::numerical_error;
       message = "the Schur complement could not be factored";
       break;
