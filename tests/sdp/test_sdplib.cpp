@@ -38,12 +38,13 @@ std::vector<Row> table() {
 // Problems whose DIMACS errors our solver does not yet bring to 1e-7: the bound it reaches now
 // (a regression guard, not the goal; docs/benchmarks/sdp.md lists them).  The hinf problems
 // have no interior: where their runs end moves by an order of magnitude with rounding-level
-// changes anywhere in the solver (hinf1 and hinf9 reach 1e-8 in some builds, 1e-5 in others),
-// so their bounds leave that much room.
+// changes anywhere in the solver (hinf1 and hinf9 reached 1e-8 in some builds, 1e-5 in others),
+// so their bounds leave that much room.  hinf9 meets 1e-7 since the early end game
+// (docs/sdp.md, "End game"), in every variant tried on the way (2.3e-9 and 2.5e-9).
 const std::map<std::string, double>& shortfalls() {
   static const std::map<std::string, double> m = {
       {"hinf1", 5e-6}, {"hinf2", 2e-5}, {"hinf3", 2e-5}, {"hinf4", 2e-6},
-      {"hinf5", 5e-5},  {"hinf6", 5e-5}, {"hinf7", 2e-4}, {"hinf8", 3e-5}, {"hinf9", 1e-4}};
+      {"hinf5", 5e-5},  {"hinf6", 5e-5}, {"hinf7", 2e-4}, {"hinf8", 3e-5}};
   return m;
 }
 
