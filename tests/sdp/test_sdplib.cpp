@@ -40,11 +40,12 @@ std::vector<Row> table() {
 // have no interior: where their runs end moves by an order of magnitude with rounding-level
 // changes anywhere in the solver (hinf1 and hinf9 reached 1e-8 in some builds, 1e-5 in others),
 // so their bounds leave that much room.  hinf9 meets 1e-7 since the early end game
-// (docs/sdp.md, "End game"), in every variant tried on the way (2.3e-9 and 2.5e-9).
+// (docs/sdp.md, "End game": 2.3e-9 and 2.5e-9 in the variants tried); its bound, 1e-6, is
+// loose for builds whose rounding differs but catches a fall back to 5e-5.
 const std::map<std::string, double>& shortfalls() {
   static const std::map<std::string, double> m = {
       {"hinf1", 5e-6}, {"hinf2", 2e-5}, {"hinf3", 2e-5}, {"hinf4", 2e-6},
-      {"hinf5", 5e-5},  {"hinf6", 5e-5}, {"hinf7", 2e-4}, {"hinf8", 3e-5}};
+      {"hinf5", 5e-5},  {"hinf6", 5e-5}, {"hinf7", 2e-4}, {"hinf8", 3e-5}, {"hinf9", 1e-6}};
   return m;
 }
 

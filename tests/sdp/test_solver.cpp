@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <random>
 #include <tuple>
 
@@ -380,9 +381,14 @@ TEST(SdpSolver, SettingsAreValidated) {
   s.step_fraction = 1.0;
   EXPECT_FALSE(s.IsValid(&why));
   s = {};
-  s.short_step_fraction = 0.995;  // above step_fraction
+  s.short_step_fraction = 0.5;
   EXPECT_FALSE(s.IsValid(&why));
-  EXPECT_NE(why.find("short_step_fraction = 0.995"), std::string::npos);
+  EXPECT_NE(why.find("short_step_fraction = 0.5"), std::string::npos);
+  s.short_step_fraction = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(s.IsValid(&why));
+  s = {};
+  s.step_fraction = 0.8;  // below the default short_step_fraction, which is then capped at it
+  EXPECT_TRUE(s.IsValid(&why)) << why;
   s.short_step_fraction = s.step_fraction;  // a constant fraction
   EXPECT_TRUE(s.IsValid(&why)) << why;
   s = {};

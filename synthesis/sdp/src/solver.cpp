@@ -62,8 +62,8 @@ bool Settings::IsValid(std::string* reason) const {
     return fail("time_limit_seconds = " + num(time_limit_seconds) + " must be finite and >= 0 (0: none)");
   if (!(step_fraction > 0.5 && step_fraction < 1))
     return fail("step_fraction = " + num(step_fraction) + " must be in (0.5, 1)");
-  if (!(short_step_fraction > 0.5 && short_step_fraction <= step_fraction))
-    return fail("short_step_fraction = " + num(short_step_fraction) + " must be in (0.5, step_fraction]");
+  if (!(short_step_fraction > 0.5 && short_step_fraction < 1))
+    return fail("short_step_fraction = " + num(short_step_fraction) + " must be in (0.5, 1)");
   if (!(end_game_tolerance >= 0 && end_game_tolerance < 1))
     return fail("end_game_tolerance = " + num(end_game_tolerance) + " must be in [0, 1)");
   if (!(sparse_density_threshold >= 0 && sparse_density_threshold <= 1))
@@ -286,6 +286,7 @@ class Solver {
   void restore_direction();
   void symmetrize_direction();
   void save_best(double err);
+  void freeze_tau();
   void release_workspace();
   void fill_result(Result& r, Status status, const std::string& message);
 
@@ -304,7 +305,9 @@ class Solver {
   Vec x_, dx_, rp_, u_, q_, p_, rhs_, saved_dx_;
   double saved_dtau_ = 0, saved_dkappa_ = 0;
   bool fixed_tau_ = false;  // the end game: τ frozen, κ dropped (see run())
-  bool dual_direction_lost_ = false;  // set by direction(): refinement left ‖E1‖ > η‖rp‖
+  // Set by direction() outside the end game: after the first of its two corrections the
+  // direction still had ‖E1‖∞ > η‖rp‖∞ (run() reads it only before τ is frozen).
+  bool dual_direction_lost_ = false;
   double den_ = 0, tau_ = 1, kappa_ = 1, dtau_ = 0, dkappa_ = 0, rg_ = 0, mu_ = 1, g0_ = 0;
   double c_norm_ = 0, f0_norm_ = 0;
   // Current objectives and errors (normalized by τ).
@@ -769,6 +772,18 @@ void Solver::direction(double eta, double rtau, bool scaled_needed) {
   for (int l = 0; l < lp_.n; ++l)
     for (auto [var, v] : lp_.rows[static_cast<std::size_t>(l)])
       if (var < m_) rhs_[var] += v * tlp[l];
+  first_direction(eta, rtau);
+  // Iterative refinement against the equations themselves: E1 = A(dY) − c dτ + η rp and
+  // E3 = ⟨F₀,dY⟩ − cᵀdx − dκ + η rg, evaluated on the direction that will be applied (in the
+  // end game, where dτ = 0 and E3 = 0, by refine_in_end_game).  A correction is worth its cost
+  // only when the error is not small against what the step is to achieve: the residual
+  // reduction η·rp, η·rg, or the tolerance itself.
+  const double e1_ok = 1e-3 * (eta * rp_.lpNorm<Eigen::Infinity>() + settings_.tolerance * tau_ * (1 + c_norm_));
+  const double e3_ok = 1e-3 * (eta * std::fabs(rg_) + settings_.tolerance * tau_ * (1 + std::fabs(pobj_)));
+  if (fixed_tau_) {
+    if (m_ > 0) refine_in_end_game(eta, e1_ok, scaled_needed);
+    return;
+  }
   const double pivot = den_ + kappa_ / tau_;
   Vec ay;
   double f0y = 0;
@@ -783,18 +798,6 @@ void Solver::direction(double eta, double rtau, bool scaled_needed) {
     const double dtau = (rhs3 - f0y + cp) / pivot;
     return std::make_pair(Vec(p_ + q_ * dtau), dtau);
   };
-  first_direction(eta, rtau);
-  // Iterative refinement against the equations themselves: E1 = A(dY) − c dτ + η rp and
-  // E3 = ⟨F₀,dY⟩ − cᵀdx − dκ + η rg, evaluated on the direction that will be applied (in the
-  // end game, where dτ = 0 and E3 = 0, by refine_in_end_game).  A correction is worth its cost
-  // only when the error is not small against what the step is to achieve: the residual
-  // reduction η·rp, η·rg, or the tolerance itself.
-  const double e1_ok = 1e-3 * (eta * rp_.lpNorm<Eigen::Infinity>() + settings_.tolerance * tau_ * (1 + c_norm_));
-  const double e3_ok = 1e-3 * (eta * std::fabs(rg_) + settings_.tolerance * tau_ * (1 + std::fabs(pobj_)));
-  if (fixed_tau_) {
-    if (m_ > 0) refine_in_end_game(eta, e1_ok, scaled_needed);
-    return;
-  }
   dual_direction_lost_ = false;
   for (int round = 0; round < 2 && m_ > 0; ++round) {
     direction_products(ay, f0y);
@@ -891,7 +894,8 @@ void Solver::refine_in_end_game(double eta, double tolerance, bool scaled_needed
 }
 
 // The direction for the right-hand side in rhs_, in as few block products as possible: with
-// P = A*(p) and Q = A*(q) − F₀ (formed once per iteration), dZ = η rd + P + dτ Q is linear in dτ,
+// P = A*(p) and Q = A*(q) − F₀ (formed once per iteration, not in the end game, where dτ = 0),
+// dZ = η rd + P + dτ Q is linear in dτ,
 // so its scaled form needs one congruence, and ⟨F₀, dY_p⟩ = ⟨RᵀF₀R, G − η Rᵀrd R − RᵀPR⟩ is an
 // inner product in the scaled space (no cancellation, no second direction).
 void Solver::first_direction(double eta, double rtau) {
@@ -1003,7 +1007,8 @@ void Solver::direction_products(Vec& ay, double& f0y) {
 
 // The largest step that keeps Y, Z, τ and κ in their cones (one common step: the embedding
 // couples primal and dual through τ and κ).
-// Steps beyond 1/step_fraction are never taken (the step is min(1, step_fraction·α)), so the
+// Steps beyond 1/step_fraction are never taken (the step is min(1, γ·α), with the fraction γ equal
+// to step_fraction once α ≥ 1), so the
 // search is capped there and only the blocks that bind below the running minimum cost more
 // than one Cholesky factorization.
 double Solver::max_step() const {
@@ -1092,6 +1097,16 @@ void Solver::restore_direction() {
   std::swap(lp_.dy, lp_.saved_dy), std::swap(lp_.dz, lp_.saved_dz);
   std::swap(dx_, saved_dx_);
   dtau_ = saved_dtau_, dkappa_ = saved_dkappa_;
+}
+
+// The end game's start: τ frozen, κ dropped, the residuals (μ without τκ) formed again.  rd is
+// the same (τ is unchanged), so a scaled rdt of this iteration stays valid.  The τ elimination's
+// matrices are not formed in the end game (dτ = 0); freed here, so that nothing reads them stale.
+void Solver::freeze_tau() {
+  fixed_tau_ = true;
+  kappa_ = 0;
+  for (auto& b : psd_) b.Qz.resize(0, 0), b.Qt.resize(0, 0), b.F0t.resize(0, 0);
+  residuals();
 }
 
 void Solver::save_best(double err) {
@@ -1256,11 +1271,9 @@ Result Solver::run() {
     previous_tau = tau_;
     if (!fixed_tau_ && settings_.end_game_tolerance > 0 && err <= settings_.end_game_tolerance && tau_settled &&
         kappa_ / tau_ <= settings_.end_game_tolerance * (1 + std::fabs(pobj_))) {
-      fixed_tau_ = true;
-      kappa_ = 0;
+      freeze_tau();
       stalls = 0;
       if (log_ && settings_.verbosity > 0) *log_ << "     end game: tau frozen\n";
-      residuals();
     }
 
     const auto t1 = Clock::now();
@@ -1291,16 +1304,22 @@ Result Solver::run() {
     // its digits (its dual residual would grow, not shrink) before the errors reached
     // end_game_tolerance.  Taking such a step ruins the iterate (hinf9: ‖rp‖ 5e-8 → 4e-6 →
     // 3e-2, ending at 5e-5); the end game's direction for the same iterate is still accurate
-    // (hinf9 then reaches 2.5e-9).  Not while τ is still shrinking: freezing it there stops
-    // progress for good (hinf1, qap6: 4e-8 → 6e-6).
+    // (hinf9 then reaches 2.3e-9).  Not while τ is still shrinking: freezing it there stops
+    // progress for good (hinf1 1.4e-8 → 3.9e-6, qap6 8.2e-9 → 6.0e-6).  κ must be negligible as
+    // for the normal entry, at the early entry's own scale.
     if (dual_direction_lost_ && !fixed_tau_ && settings_.end_game_tolerance > 0 && err <= kLostDirectionEndGame &&
-        tau_settled) {
-      fixed_tau_ = true;
-      kappa_ = 0;
+        tau_settled && kappa_ / tau_ <= kLostDirectionEndGame * (1 + std::fabs(pobj_))) {
+      freeze_tau();  // scaling and M do not depend on τ or κ: this iteration's stay valid
       stalls = 0;
       if (log_ && settings_.verbosity > 0) *log_ << "     end game: tau frozen (the embedding's direction lost its digits)\n";
-      residuals();  // the same rd (τ is unchanged), so the scaled rdt stays valid; μ without τκ
       direction(1.0, 0.0, true);  // G = −Λ as set above: direction() only reads it
+    }
+    // A failed solve (CHOLMOD fills the vector with NaN) must not reach take_step: an LP entry
+    // that is NaN passes its positivity test.  (Outside the end game q's check above sees it.)
+    if (!dx_.allFinite()) {
+      status = Status::numerical_error;
+      message = "the Newton direction is not finite";
+      break;
     }
     symmetrize_direction();
     const double alpha_a = std::min(1.0, max_step());
@@ -1358,16 +1377,17 @@ Result Solver::run() {
       if (centring <= step) restore_direction();
       else step = centring;
     }
-    // Far from the optimum the fraction to the boundary grows with the step (SDPT3's rule,
-    // 0.9 + 0.09·min(1, α) with the defaults): a short step to the boundary means a direction
+    // Far from the optimum the fraction to the boundary grows with the step, 0.9 + 0.09·min(1, α)
+    // with the defaults (a variant of SDPT3's rule, which takes the previous iteration's steps
+    // for α; here it is this direction's step to the boundary): a short step to the boundary means a direction
     // that points at it nearby, and going 99 % of the way there leaves the next direction no
     // room.  Near the optimum (all errors below end_game_tolerance) the full step_fraction: the
     // last steps must reach feasibility, and with the shorter fraction the graph-partition
     // tests (no interior) kept shrinking τ, never started the end game and stopped at 2.6e-7.
-    const double fraction =
-        err <= settings_.end_game_tolerance
-            ? settings_.step_fraction
-            : settings_.short_step_fraction + (settings_.step_fraction - settings_.short_step_fraction) * std::min(1.0, step);
+    const double short_fraction = std::min(settings_.short_step_fraction, settings_.step_fraction);
+    const double fraction = err <= settings_.end_game_tolerance
+                                ? settings_.step_fraction
+                                : short_fraction + (settings_.step_fraction - short_fraction) * std::min(1.0, step);
     double alpha = std::min(1.0, fraction * step);
     bool moved = false;
     for (int tries = 0; tries < 30 && alpha > 1e-12; ++tries, alpha *= 0.7)

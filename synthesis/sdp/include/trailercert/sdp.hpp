@@ -100,7 +100,9 @@ struct Settings {
   int max_iterations = 100;
   double time_limit_seconds = 0.0;     // 0: none
   double step_fraction = 0.99;         // fraction of the step to the boundary, for a full step
-  double short_step_fraction = 0.9;    // ... as the step to the boundary goes to 0 (linear between)
+  // ... as the step to the boundary goes to 0 (linear between; at most step_fraction), while
+  // the errors are above end_game_tolerance (all the way when that is 0); below, step_fraction.
+  double short_step_fraction = 0.9;
   double end_game_tolerance = 1e-5;    // freeze τ below this error (0: never; docs/sdp.md)
   LinearSolver linear_solver = LinearSolver::automatic;
   double sparse_density_threshold = 0.2;  // automatic: CHOLMOD when the Schur pattern is sparser
