@@ -41,6 +41,20 @@ TEST(DenseLapack, MultiplyMatchesEigenForEveryTranspose) {
   EXPECT_THROW(multiply(a, false, b, false, wrong), std::invalid_argument);
 }
 
+TEST(DenseLapack, GramMatchesEigenAndIsExactlySymmetric) {
+  std::mt19937 rng(5);
+  const MatrixXd a = random_matrix(rng, 70, 66);
+  MatrixXd ata(66, 66), aat(70, 70);
+  gram(a, true, ata);  // AᵀA
+  gram(a, false, aat);  // A Aᵀ
+  EXPECT_LE((ata - a.transpose() * a).lpNorm<Eigen::Infinity>(), 1e-12 * 70);
+  EXPECT_LE((aat - a * a.transpose()).lpNorm<Eigen::Infinity>(), 1e-12 * 70);
+  EXPECT_EQ(ata, ata.transpose());
+  EXPECT_EQ(aat, aat.transpose());
+  MatrixXd wrong(3, 3);
+  EXPECT_THROW(gram(a, true, wrong), std::invalid_argument);
+}
+
 TEST(DenseLapack, CongruencesMatchEigenThroughMaps) {
   std::mt19937 rng(5);
   MatrixXd r = random_matrix(rng, 80, 80), x = random_matrix(rng, 80, 80), out(80, 80);

@@ -10,6 +10,8 @@ extern "C" {
 void dgemm_(const char* transa, const char* transb, const int* m, const int* n, const int* k, const double* alpha,
             const double* a, const int* lda, const double* b, const int* ldb, const double* beta, double* c,
             const int* ldc, std::size_t transa_len, std::size_t transb_len);
+void dsyrk_(const char* uplo, const char* trans, const int* n, const int* k, const double* alpha, const double* a,
+            const int* lda, const double* beta, double* c, const int* ldc, std::size_t uplo_len, std::size_t trans_len);
 void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info, std::size_t uplo_len);
 void dpotrs_(const char* uplo, const int* n, const int* nrhs, const double* a, const int* lda, double* b,
              const int* ldb, int* info, std::size_t uplo_len);
@@ -44,6 +46,22 @@ void multiply(ConstMatRef a, bool transpose_a, ConstMatRef b, bool transpose_b, 
     return;
   }
   dgemm_(&ta, &tb, &m, &n, &k, &one, a.data(), &lda, b.data(), &ldb, &zero, out.data(), &ldc, 1, 1);
+}
+
+void gram(ConstMatRef a, bool transpose, MatRef out) {
+  const int n = as_int(transpose ? a.cols() : a.rows());
+  const int k = as_int(transpose ? a.rows() : a.cols());
+  if (out.rows() != n || out.cols() != n) throw std::invalid_argument("sdp: gram with mismatched sizes");
+  if (n == 0) return;
+  if (k == 0) {
+    out.setZero();
+    return;
+  }
+  const int lda = as_int(a.outerStride()), ldc = as_int(out.outerStride());
+  const double one = 1.0, zero = 0.0;
+  const char uplo = 'L', trans = transpose ? 'T' : 'N';
+  dsyrk_(&uplo, &trans, &n, &k, &one, a.data(), &lda, &zero, out.data(), &ldc, 1, 1);
+  out.triangularView<Eigen::StrictlyUpper>() = out.transpose();
 }
 
 void congruence_transposed(ConstMatRef r, ConstMatRef x, MatRef out) {

@@ -29,6 +29,10 @@ using MatRef = Eigen::Ref<Eigen::MatrixXd>;
 // out = op(A) op(B), op(X) = Xᵀ when the flag is set (dgemm).
 void multiply(ConstMatRef a, bool transpose_a, ConstMatRef b, bool transpose_b, MatRef out);
 
+// out = AᵀA (transpose) or A Aᵀ, both triangles (dsyrk: half a product's arithmetic, and the
+// result exactly symmetric).
+void gram(ConstMatRef a, bool transpose, MatRef out);
+
 // out = Rᵀ X R.
 void congruence_transposed(ConstMatRef r, ConstMatRef x, MatRef out);
 

@@ -627,7 +627,7 @@ void Solver::scaling() {
         bool ok = true;
         if (b.n >= detail::kLapackOrder) {
           M btb(b.n, b.n);
-          product<N, true, false>(B, B, btb);
+          detail::gram(B, true, btb);  // BᵀB by dsyrk
           Vec squares;
           ok = detail::symmetric_eigen(btb, squares, V);
           if (ok) b.lambda = squares.cwiseMax(0.0).cwiseSqrt();
@@ -652,9 +652,17 @@ void Solver::scaling() {
       // W = R Rᵀ, made exactly symmetric (the product is so only up to rounding): the Schur
       // routes read one triangle of it and of W Fᵢ W.
       auto W = view<N>(b.W);
-      product<N, false, true>(R, R, W);
-      for (int j = 0; j < b.n; ++j)  // in place: a temporary would be n² per block per iteration
-        for (int i = j + 1; i < b.n; ++i) W(i, j) = W(j, i) = 0.5 * (W(i, j) + W(j, i));
+      bool formed = false;
+      if constexpr (N == Eigen::Dynamic)
+        if (b.n >= detail::kLapackOrder) {
+          detail::gram(R, false, W);  // dsyrk: half the product's arithmetic, and exactly symmetric
+          formed = true;
+        }
+      if (!formed) {
+        product<N, false, true>(R, R, W);
+        for (int j = 0; j < b.n; ++j)  // in place: a temporary would be n² per block per iteration
+          for (int i = j + 1; i < b.n; ++i) W(i, j) = W(j, i) = 0.5 * (W(i, j) + W(j, i));
+      }
       b.rdt.resize(b.n, b.n);
       rt_x_r<N>(R, view<N>(b.rd), view<N>(b.rdt));  // Rᵀ rd R, for both directions
     });
