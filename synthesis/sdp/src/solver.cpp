@@ -286,7 +286,7 @@ class Solver {
   void restore_direction();
   void symmetrize_direction();
   void save_best(double err);
-  void freeze_tau();
+  void freeze_tau(const char* why);
   void release_workspace();
   void fill_result(Result& r, Status status, const std::string& message);
 
@@ -649,20 +649,8 @@ void Solver::scaling() {
       auto R = view<N>(b.R);
       product<N, false, false>(view<N>(b.Ly), V, R);
       for (int j = 0; j < b.n; ++j) R.col(j) /= std::sqrt(b.lambda[j]);
-      // W = R Rᵀ, made exactly symmetric (the product is so only up to rounding): the Schur
-      // routes read one triangle of it and of W Fᵢ W.
-      auto W = view<N>(b.W);
-      bool formed = false;
-      if constexpr (N == Eigen::Dynamic)
-        if (b.n >= detail::kLapackOrder) {
-          detail::gram(R, false, W);  // dsyrk: half the product's arithmetic, and exactly symmetric
-          formed = true;
-        }
-      if (!formed) {
-        product<N, false, true>(R, R, W);
-        for (int j = 0; j < b.n; ++j)  // in place: a temporary would be n² per block per iteration
-          for (int i = j + 1; i < b.n; ++i) W(i, j) = W(j, i) = 0.5 * (W(i, j) + W(j, i));
-      }
+      // W = R Rᵀ, exactly symmetric: the Schur routes read one triangle of it and of W Fᵢ W.
+      r_rt<N>(R, view<N>(b.W));
       b.rdt.resize(b.n, b.n);
       rt_x_r<N>(R, view<N>(b.rd), view<N>(b.rdt));  // Rᵀ rd R, for both directions
     });
@@ -1015,10 +1003,9 @@ void Solver::direction_products(Vec& ay, double& f0y) {
 
 // The largest step that keeps Y, Z, τ and κ in their cones (one common step: the embedding
 // couples primal and dual through τ and κ).
-// Steps beyond 1/step_fraction are never taken (the step is min(1, γ·α), with the fraction γ equal
-// to step_fraction once α ≥ 1), so the
-// search is capped there and only the blocks that bind below the running minimum cost more
-// than one Cholesky factorization.
+// Steps beyond 1/step_fraction are never taken (the step is min(1, γ·α), with the fraction γ
+// equal to step_fraction once α ≥ 1), so the search is capped there and only the blocks that
+// bind below the running minimum cost more than one Cholesky factorization.
 double Solver::max_step() const {
   double a = 1.0 / settings_.step_fraction;
   a = std::min(a, max_step_lp(lp_.y, lp_.dy));
@@ -1110,7 +1097,8 @@ void Solver::restore_direction() {
 // The end game's start: τ frozen, κ dropped, the residuals (μ without τκ) formed again.  rd is
 // the same (τ is unchanged), so a scaled rdt of this iteration stays valid.  The τ elimination's
 // matrices are not formed in the end game (dτ = 0); freed here, so that nothing reads them stale.
-void Solver::freeze_tau() {
+void Solver::freeze_tau(const char* why) {
+  if (log_ && settings_.verbosity > 0) *log_ << "     end game: tau frozen" << why << '\n';
   fixed_tau_ = true;
   kappa_ = 0;
   for (auto& b : psd_) b.Qz.resize(0, 0), b.Qt.resize(0, 0), b.F0t.resize(0, 0);
@@ -1279,9 +1267,8 @@ Result Solver::run() {
     previous_tau = tau_;
     if (!fixed_tau_ && settings_.end_game_tolerance > 0 && err <= settings_.end_game_tolerance && tau_settled &&
         kappa_ / tau_ <= settings_.end_game_tolerance * (1 + std::fabs(pobj_))) {
-      freeze_tau();
+      freeze_tau("");
       stalls = 0;
-      if (log_ && settings_.verbosity > 0) *log_ << "     end game: tau frozen\n";
     }
 
     const auto t1 = Clock::now();
@@ -1317,9 +1304,8 @@ Result Solver::run() {
     // for the normal entry, at the early entry's own scale.
     if (dual_direction_lost_ && !fixed_tau_ && settings_.end_game_tolerance > 0 && err <= kLostDirectionEndGame &&
         tau_settled && kappa_ / tau_ <= kLostDirectionEndGame * (1 + std::fabs(pobj_))) {
-      freeze_tau();  // scaling and M do not depend on τ or κ: this iteration's stay valid
+      freeze_tau(" (the embedding's direction lost its digits)");  // scaling and M stay valid
       stalls = 0;
-      if (log_ && settings_.verbosity > 0) *log_ << "     end game: tau frozen (the embedding's direction lost its digits)\n";
       direction(1.0, 0.0, true);  // G = −Λ as set above: direction() only reads it
     }
     // A failed solve (CHOLMOD fills the vector with NaN) must not reach take_step: an LP entry
@@ -1387,9 +1373,9 @@ Result Solver::run() {
     }
     // Far from the optimum the fraction to the boundary grows with the step, 0.9 + 0.09·min(1, α)
     // with the defaults (a variant of SDPT3's rule, which takes the previous iteration's steps
-    // for α; here it is this direction's step to the boundary): a short step to the boundary means a direction
-    // that points at it nearby, and going 99 % of the way there leaves the next direction no
-    // room.  Near the optimum (all errors below end_game_tolerance) the full step_fraction: the
+    // for α; here α is this direction's step to the boundary): a short step to the boundary
+    // means a direction that points at it nearby, and going 99 % of the way there leaves the
+    // next direction no room.  Near the optimum (all errors below end_game_tolerance) the full step_fraction: the
     // last steps must reach feasibility, and with the shorter fraction the graph-partition
     // tests (no interior) kept shrinking τ, never started the end game and stopped at 2.6e-7.
     const double short_fraction = std::min(settings_.short_step_fraction, settings_.step_fraction);
