@@ -25,6 +25,10 @@ void dgemv_(const char*, const int*, const int*, const double*, const double*, c
             const double*, double*, const int*);
 void dsyrk_(const char*, const char*, const int*, const int*, const double*, const double*, const int*, const double*,
             double*, const int*);
+void dsyr2k_(const char*, const char*, const int*, const int*, const double*, const double*, const int*,
+             const double*, const int*, const double*, double*, const int*);
+void dtrmm_(const char*, const char*, const char*, const char*, const int*, const int*, const double*, const double*,
+            const int*, double*, const int*);
 void dtrsm_(const char*, const char*, const char*, const char*, const int*, const int*, const double*, const double*,
             const int*, double*, const int*);
 void dtrsv_(const char*, const char*, const char*, const int*, const double*, const int*, double*, const int*);
@@ -135,6 +139,20 @@ TEST(LazyLibraries, RealBlasForwardsEveryArgument) {
   const MatrixXd expect_x = alpha * rhs.topRows(m) * lower.transpose().inverse();
   dtrsm_("R", "L", "T", "N", &m, &n, &alpha, l.data(), &ld, rhs.data(), &ld);
   EXPECT_LE((rhs.topRows(m) - expect_x).cwiseAbs().maxCoeff(), 1e-11);
+
+  // Lower triangle of C = α (A Bᵀ + B Aᵀ) + β C, A and B n×k.
+  MatrixXd s2 = random_matrix(ld, n, rng);
+  const MatrixXd abt = a.topLeftCorner(n, k) * b.topLeftCorner(n, k).transpose();
+  const MatrixXd expect_s2 = alpha * (abt + abt.transpose()) + beta * s2.topRows(n);
+  dsyr2k_("L", "N", &n, &k, &alpha, a.data(), &ld, b.data(), &ld, &beta, s2.data(), &ld);
+  EXPECT_LE((s2.topRows(n) - expect_s2).triangularView<Eigen::Lower>().toDenseMatrix().cwiseAbs().maxCoeff(), kTol);
+
+  // B = α B Uᵀ (right side, upper, transposed, non-unit), B m×n.
+  MatrixXd product = random_matrix(ld, n, rng);
+  const MatrixXd upper = l.topRows(n).triangularView<Eigen::Upper>();
+  const MatrixXd expect_p = alpha * product.topRows(m) * upper.transpose();
+  dtrmm_("R", "U", "T", "N", &m, &n, &alpha, l.data(), &ld, product.data(), &ld);
+  EXPECT_LE((product.topRows(m) - expect_p).cwiseAbs().maxCoeff(), kTol);
 
   // U x = b (upper, no transpose, unit diagonal), stride 2.
   VectorXd v = VectorXd::LinSpaced(2 * n, 1, 3);

@@ -63,8 +63,32 @@ TEST(DenseLapack, CongruencesMatchEigenThroughMaps) {
   Eigen::Map<MatrixXd> om(out.data(), 80, 80);
   congruence_transposed(rm, x, om);
   EXPECT_LE((out - r.transpose() * x * r).lpNorm<Eigen::Infinity>(), 1e-11 * 80 * 80);
+  EXPECT_EQ(out, out.transpose());
   congruence(rm, x, om);
   EXPECT_LE((out - r * x * r.transpose()).lpNorm<Eigen::Infinity>(), 1e-11 * 80 * 80);
+  EXPECT_EQ(out, out.transpose());
+}
+
+// The congruences read X's lower triangle only (dtrmm and dsyr2k): garbage above the diagonal
+// changes nothing, a non-square R of the wrong size is rejected.
+TEST(DenseLapack, CongruencesReadTheLowerTriangleAndCheckSizes) {
+  std::mt19937 rng(9);
+  const MatrixXd r = random_matrix(rng, 72, 72);
+  MatrixXd x = random_matrix(rng, 72, 72);
+  x = (x + x.transpose()).eval();
+  MatrixXd spoiled = x;
+  spoiled.triangularView<Eigen::StrictlyUpper>().setConstant(1e300);
+  MatrixXd clean(72, 72), dirty(72, 72);
+  congruence_transposed(r, x, clean);
+  congruence_transposed(r, spoiled, dirty);
+  EXPECT_EQ(clean, dirty);
+  congruence(r, x, clean);
+  congruence(r, spoiled, dirty);
+  EXPECT_EQ(clean, dirty);
+  MatrixXd wrong(3, 3);
+  EXPECT_THROW(congruence(r, x, wrong), std::invalid_argument);
+  EXPECT_THROW(congruence_transposed(r, x, wrong), std::invalid_argument);
+  EXPECT_THROW(congruence(random_matrix(rng, 72, 70), x, clean), std::invalid_argument);
 }
 
 TEST(DenseLapack, SymmetricEigenDecomposes) {

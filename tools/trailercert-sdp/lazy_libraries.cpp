@@ -62,7 +62,7 @@ void call_fortran(void* function, Args... args) {
 
 }  // namespace
 
-// The pointer parameters and the forwarded arguments of a routine with 5, 8, 10, 11 or 13 of them.
+// The pointer parameters and the forwarded arguments of a routine with 5, 8, 10, 11, 12 or 13 of them.
 #define TRAILERCERT_PARAMS_5 P a, P b, P c, P d, P e
 #define TRAILERCERT_ARGS_5 a, b, c, d, e
 #define TRAILERCERT_PARAMS_8 TRAILERCERT_PARAMS_5, P f, P g, P h
@@ -71,8 +71,10 @@ void call_fortran(void* function, Args... args) {
 #define TRAILERCERT_ARGS_10 TRAILERCERT_ARGS_8, i, j
 #define TRAILERCERT_PARAMS_11 TRAILERCERT_PARAMS_10, P k
 #define TRAILERCERT_ARGS_11 TRAILERCERT_ARGS_10, k
-#define TRAILERCERT_PARAMS_13 TRAILERCERT_PARAMS_11, P l, P m
-#define TRAILERCERT_ARGS_13 TRAILERCERT_ARGS_11, l, m
+#define TRAILERCERT_PARAMS_12 TRAILERCERT_PARAMS_11, P l
+#define TRAILERCERT_ARGS_12 TRAILERCERT_ARGS_11, l
+#define TRAILERCERT_PARAMS_13 TRAILERCERT_PARAMS_12, P m
+#define TRAILERCERT_ARGS_13 TRAILERCERT_ARGS_12, m
 
 // One trampoline: `name` takes `count` pointers and forwards them, and `lengths` hidden lengths,
 // to the same name in `soname`. The function pointer is looked up once (a thread-safe local
@@ -86,7 +88,9 @@ void call_fortran(void* function, Args... args) {
 // BLAS, double: called by CHOLMOD's supernodal factorization and solve and by dense_lapack.cpp.
 TRAILERCERT_FORTRAN(TRAILERCERT_LAZY_BLAS, dgemm_, 13, 2)
 TRAILERCERT_FORTRAN(TRAILERCERT_LAZY_BLAS, dgemv_, 11, 1)
+TRAILERCERT_FORTRAN(TRAILERCERT_LAZY_BLAS, dsyr2k_, 12, 2)
 TRAILERCERT_FORTRAN(TRAILERCERT_LAZY_BLAS, dsyrk_, 10, 2)
+TRAILERCERT_FORTRAN(TRAILERCERT_LAZY_BLAS, dtrmm_, 11, 4)
 TRAILERCERT_FORTRAN(TRAILERCERT_LAZY_BLAS, dtrsm_, 11, 4)
 TRAILERCERT_FORTRAN(TRAILERCERT_LAZY_BLAS, dtrsv_, 8, 3)
 // BLAS, complex: CHOLMOD's complex factorization links them; the solver never calls it.

@@ -12,9 +12,15 @@ void dgemm_(const char* transa, const char* transb, const int* m, const int* n, 
             const int* ldc, std::size_t transa_len, std::size_t transb_len);
 void dsyrk_(const char* uplo, const char* trans, const int* n, const int* k, const double* alpha, const double* a,
             const int* lda, const double* beta, double* c, const int* ldc, std::size_t uplo_len, std::size_t trans_len);
-void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info, std::size_t uplo_len);
+void dsyr2k_(const char* uplo, const char* trans, const int* n, const int* k, const double* alpha, const double* a,
+             const int* lda, const double* b, const int* ldb, const double* beta, double* c, const int* ldc,
+             std::size_t uplo_len, std::size_t trans_len);
+void dtrmm_(const char* side, const char* uplo, const char* transa, const char* diag, const int* m, const int* n,
+            const double* alpha, const double* a, const int* lda, double* b, const int* ldb, std::size_t side_len,
+            std::size_t uplo_len, std::size_t transa_len, std::size_t diag_len);
 void dpotrs_(const char* uplo, const int* n, const int* nrhs, const double* a, const int* lda, double* b,
              const int* ldb, int* info, std::size_t uplo_len);
+void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info, std::size_t uplo_len);
 void dsyevd_(const char* jobz, const char* uplo, const int* n, double* a, const int* lda, double* w, double* work,
              const int* lwork, int* iwork, const int* liwork, int* info, std::size_t jobz_len,
              std::size_t uplo_len);
@@ -28,6 +34,16 @@ int as_int(Eigen::Index v) {
   if (v > Eigen::Index{1} << 30) throw std::length_error("sdp: a block too large for the BLAS interface");
   return static_cast<int>(v);
 }
+
+// The lower triangle of the symmetric X with its diagonal halved: X = H + Hᵀ.
+Eigen::MatrixXd lower_half(ConstMatRef x) {
+  Eigen::MatrixXd h = x.triangularView<Eigen::Lower>();
+  h.diagonal() *= 0.5;
+  return h;
+}
+
+// The lower triangle of `out`, mirrored into its upper one.
+void mirror_lower(MatRef out) { out.triangularView<Eigen::StrictlyUpper>() = out.transpose(); }
 
 }  // namespace
 
@@ -61,19 +77,47 @@ void gram(ConstMatRef a, bool transpose, MatRef out) {
   const double one = 1.0, zero = 0.0;
   const char uplo = 'L', trans = transpose ? 'T' : 'N';
   dsyrk_(&uplo, &trans, &n, &k, &one, a.data(), &lda, &zero, out.data(), &ldc, 1, 1);
-  out.triangularView<Eigen::StrictlyUpper>() = out.transpose();
+  mirror_lower(out);
 }
 
+// Rᵀ X R = Rᵀ H R + (Rᵀ H R)ᵀ with X = H + Hᵀ, H lower triangular: T = H R by dtrmm (half a
+// product), then Rᵀ T + Tᵀ R by dsyr2k (one triangle of two products): 1.5 n³ multiply–adds
+// instead of the 2 n³ of two dgemm, and the result exactly symmetric.
 void congruence_transposed(ConstMatRef r, ConstMatRef x, MatRef out) {
-  Eigen::MatrixXd xr(x.rows(), r.cols());
-  multiply(x, false, r, false, xr);
-  multiply(r, true, xr, false, out);
+  const int n = as_int(x.rows()), k = as_int(r.cols());
+  if (x.cols() != n || r.rows() != n || out.rows() != k || out.cols() != k)
+    throw std::invalid_argument("sdp: congruence_transposed with mismatched sizes");
+  if (k == 0) return;
+  if (n == 0) {
+    out.setZero();
+    return;
+  }
+  const Eigen::MatrixXd h = lower_half(x);
+  Eigen::MatrixXd t = r;
+  const double one = 1.0, zero = 0.0;
+  const int ldr = as_int(r.outerStride()), ldo = as_int(out.outerStride());
+  dtrmm_("L", "L", "N", "N", &n, &k, &one, h.data(), &n, t.data(), &n, 1, 1, 1, 1);
+  dsyr2k_("L", "T", &k, &n, &one, r.data(), &ldr, t.data(), &n, &zero, out.data(), &ldo, 1, 1);
+  mirror_lower(out);
 }
 
+// R X Rᵀ likewise: T = R H (dtrmm from the right), then T Rᵀ + R Tᵀ (dsyr2k).
 void congruence(ConstMatRef r, ConstMatRef x, MatRef out) {
-  Eigen::MatrixXd xrt(x.rows(), r.rows());
-  multiply(x, false, r, true, xrt);
-  multiply(r, false, xrt, false, out);
+  const int n = as_int(x.rows()), k = as_int(r.rows());
+  if (x.cols() != n || r.cols() != n || out.rows() != k || out.cols() != k)
+    throw std::invalid_argument("sdp: congruence with mismatched sizes");
+  if (k == 0) return;
+  if (n == 0) {
+    out.setZero();
+    return;
+  }
+  const Eigen::MatrixXd h = lower_half(x);
+  Eigen::MatrixXd t = r;
+  const double one = 1.0, zero = 0.0;
+  const int ldr = as_int(r.outerStride()), ldo = as_int(out.outerStride());
+  dtrmm_("R", "L", "N", "N", &k, &n, &one, h.data(), &n, t.data(), &k, 1, 1, 1, 1);
+  dsyr2k_("L", "N", &k, &n, &one, t.data(), &k, r.data(), &ldr, &zero, out.data(), &ldo, 1, 1);
+  mirror_lower(out);
 }
 
 bool cholesky(MatRef a) {

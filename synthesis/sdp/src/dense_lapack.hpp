@@ -33,10 +33,11 @@ void multiply(ConstMatRef a, bool transpose_a, ConstMatRef b, bool transpose_b, 
 // result exactly symmetric).
 void gram(ConstMatRef a, bool transpose, MatRef out);
 
-// out = Rᵀ X R.
+// out = Rᵀ X R for a symmetric X, of which only the lower triangle is read; out exactly
+// symmetric (dtrmm and dsyr2k).
 void congruence_transposed(ConstMatRef r, ConstMatRef x, MatRef out);
 
-// out = R X Rᵀ.
+// out = R X Rᵀ, likewise.
 void congruence(ConstMatRef r, ConstMatRef x, MatRef out);
 
 // The Cholesky factor L of the symmetric positive definite A, in place in its lower triangle
