@@ -2,6 +2,8 @@
 // variables, infeasibility certificates, the dense and sparse Schur paths, settings, statuses.
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include <algorithm>
 #include <limits>
 #include <random>
@@ -187,6 +189,31 @@ TEST(SdpSolver, ProblemsWithoutInteriorReachFullAccuracy) {
     EXPECT_LE(worst(r.info), 1e-7) << r.info.FullReport();
     EXPECT_NEAR(r.info.primal_objective, r.info.dual_objective, 1e-6 * (1 + std::fabs(r.info.primal_objective)));
   }
+}
+
+// An end game that ends short of inaccurate_tolerance is abandoned: the solver goes back to
+// the iterate where it froze τ and goes on with the embedding, the end game barred.  Here it is
+// started far too early (end_game_tolerance 1e-2), and inaccurate_tolerance is set to the
+// tolerance so that the 1.1e-7 it reaches counts as a failure.  Going back must cost nothing:
+// the run goes on past the failed end game, and the best iterate of both parts is returned, so
+// the result is no worse than without going back.
+TEST(SdpSolver, AFailedEndGameIsAbandonedAndItsBestIterateKept) {
+  const Problem p = graph_partition(30, 2u);
+  Settings s;
+  s.end_game_tolerance = 1e-2;
+  s.verbosity = 1;
+  std::ostringstream kept_log;
+  const Result kept = solve(p, s, &kept_log);
+  EXPECT_EQ(kept_log.str().find("end game abandoned"), std::string::npos) << kept_log.str();
+  s.inaccurate_tolerance = s.tolerance;
+  std::ostringstream log;
+  const Result r = solve(p, s, &log);
+  EXPECT_NE(log.str().find("end game: tau frozen"), std::string::npos) << log.str();
+  EXPECT_NE(log.str().find("end game abandoned"), std::string::npos) << log.str();
+  EXPECT_GT(r.info.iterations, kept.info.iterations);
+  EXPECT_LE(worst(r.info), worst(kept.info)) << r.info.FullReport() << log.str();
+  EXPECT_LE(worst(r.info), 2e-7) << r.info.FullReport();
+  EXPECT_TRUE(r.solution.x.allFinite());
 }
 
 // A new last variable repeats variable 1 (same Fᵢ, same cost): the Schur complement is singular.

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <iomanip>
 #include <limits>
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
@@ -319,6 +320,17 @@ class Solver {
   std::vector<Mat> best_Y_, best_Z_;
   Vec best_lpy_, best_lpz_;
   double best_tau_ = 1;
+  // The iterate at which τ was frozen, to go back to if the end game stalls (see run()), and
+  // whether the end game is barred for the rest of the run after that.
+  struct Iterate {
+    Vec x, lpy, lpz;
+    std::vector<Mat> Y, Z, Ly, Lz;
+    double tau = 0, kappa = 0;
+    double err = 0;  // its largest error
+  };
+  std::optional<Iterate> end_game_start_;
+  bool end_game_barred_ = false;
+  bool abandon_end_game();
   double t_schur_ = 0, t_factor_ = 0, t_step_ = 0;
 };
 
@@ -1099,10 +1111,39 @@ void Solver::restore_direction() {
 // matrices are not formed in the end game (dτ = 0); freed here, so that nothing reads them stale.
 void Solver::freeze_tau(const char* why) {
   if (log_ && settings_.verbosity > 0) *log_ << "     end game: tau frozen" << why << '\n';
+  Iterate& start = end_game_start_.emplace();
+  start.x = x_, start.lpy = lp_.y, start.lpz = lp_.z, start.tau = tau_, start.kappa = kappa_;
+  start.err = std::max({err1_, err3_, std::fabs(err5_), err6_});
+  for (const auto& b : psd_) {
+    start.Y.push_back(b.Y), start.Z.push_back(b.Z);
+    start.Ly.push_back(b.Ly), start.Lz.push_back(b.Lz);
+  }
   fixed_tau_ = true;
   kappa_ = 0;
   for (auto& b : psd_) b.Qz.resize(0, 0), b.Qt.resize(0, 0), b.F0t.resize(0, 0);
   residuals();
+}
+
+// The end game guessed wrong: τ was still on its way to 0 (a problem without an interior whose
+// τ paused for an iteration, qap6), and with τ frozen the iterate cannot reach the optimum.
+// Back to the iterate at which τ was frozen, with the embedding's directions and the end game
+// barred for the rest of the run.  Only when the run would otherwise end in numerical-error: an
+// end game that stalls below inaccurate_tolerance (control3, gpp100: 3e-8 to 7e-8) gains nothing
+// from ten more iterations of the embedding.  False when there is nothing to go back to.
+bool Solver::abandon_end_game() {
+  if (!fixed_tau_ || !end_game_start_ || best_err_ <= settings_.inaccurate_tolerance) return false;
+  if (log_ && settings_.verbosity > 0) *log_ << "     end game abandoned: back to the iterate where tau was frozen\n";
+  Iterate& start = *end_game_start_;
+  std::swap(x_, start.x), std::swap(lp_.y, start.lpy), std::swap(lp_.z, start.lpz);
+  tau_ = start.tau, kappa_ = start.kappa;
+  for (std::size_t k = 0; k < psd_.size(); ++k) {
+    std::swap(psd_[k].Y, start.Y[k]), std::swap(psd_[k].Z, start.Z[k]);
+    std::swap(psd_[k].Ly, start.Ly[k]), std::swap(psd_[k].Lz, start.Lz[k]);
+  }
+  end_game_start_.reset();
+  fixed_tau_ = false;
+  end_game_barred_ = true;
+  return true;
 }
 
 void Solver::save_best(double err) {
@@ -1121,6 +1162,7 @@ void Solver::save_best(double err) {
 // complement), so that the result's copies and the DIMACS errors do not add to the peak: the
 // iterate (Y, Z, x, τ), the best one and the certificates' data stay.
 void Solver::release_workspace() {
+  end_game_start_.reset();
   for (auto& b : psd_)
     for (Mat* m : {&b.F0, &b.Ly, &b.Lz, &b.R, &b.W, &b.rd, &b.rdt, &b.F0t, &b.Qz, &b.Qt, &b.dYt, &b.dZt, &b.dY,
                    &b.dZ, &b.G, &b.work, &b.saved_dY, &b.saved_dZ, &b.sum_dY, &b.sum_dZ})
@@ -1248,7 +1290,17 @@ Result Solver::run() {
     const bool cert_progress = cert < 0.9 * best_cert;
     best_cert = std::min(best_cert, cert);
     if (err < 0.9 * previous_err || cert_progress) stalls = 0;
-    else if (++stalls >= kStallIterations) {
+    else ++stalls;
+    // An end game that stalls, or whose errors grow tenfold past those where it started, is
+    // abandoned (abandon_end_game) if that can still help.
+    const bool end_game_ruined = fixed_tau_ && end_game_start_ && err > 10 * end_game_start_->err;
+    if ((stalls >= kStallIterations || end_game_ruined) && abandon_end_game()) {
+      stalls = 0;
+      previous_err = std::numeric_limits<double>::infinity();
+      last_alpha = 0;  // τ is not known to have settled
+      continue;
+    }
+    if (stalls >= kStallIterations) {
       status = Status::numerical_error;
       message = "no progress in " + std::to_string(kStallIterations) + " iterations";
       break;
@@ -1265,7 +1317,8 @@ Result Solver::run() {
     // then a frozen τ and an objective gap stuck at 6e-6).
     const bool tau_settled = tau_ >= 0.9 * previous_tau && last_alpha >= 0.1;
     previous_tau = tau_;
-    if (!fixed_tau_ && settings_.end_game_tolerance > 0 && err <= settings_.end_game_tolerance && tau_settled &&
+    const bool end_game_allowed = !fixed_tau_ && !end_game_barred_ && settings_.end_game_tolerance > 0;
+    if (end_game_allowed && err <= settings_.end_game_tolerance && tau_settled &&
         kappa_ / tau_ <= settings_.end_game_tolerance * (1 + std::fabs(pobj_))) {
       freeze_tau("");
       stalls = 0;
@@ -1282,6 +1335,12 @@ Result Solver::run() {
     if (factored && !fixed_tau_) prepare_tau_elimination();
     t_factor_ += seconds_since(tf);
     if (!factored || (!fixed_tau_ && !q_.allFinite())) {
+      if (abandon_end_game()) {
+        stalls = 0;
+        previous_err = std::numeric_limits<double>::infinity();
+        last_alpha = 0;
+        continue;
+      }
       status = Status::numerical_error;
       message = "the Schur complement could not be factored";
       break;
@@ -1302,8 +1361,9 @@ Result Solver::run() {
     // (hinf9 then reaches 2.3e-9).  Not while τ is still shrinking: freezing it there stops
     // progress for good (hinf1 1.4e-8 → 3.9e-6, qap6 8.2e-9 → 6.0e-6).  κ must be negligible as
     // for the normal entry, at the early entry's own scale.
-    if (dual_direction_lost_ && !fixed_tau_ && settings_.end_game_tolerance > 0 && err <= kLostDirectionEndGame &&
-        tau_settled && kappa_ / tau_ <= kLostDirectionEndGame * (1 + std::fabs(pobj_))) {
+    // (end_game_allowed was read before the normal entry: fixed_tau_ is checked again.)
+    if (dual_direction_lost_ && end_game_allowed && !fixed_tau_ && err <= kLostDirectionEndGame && tau_settled &&
+        kappa_ / tau_ <= kLostDirectionEndGame * (1 + std::fabs(pobj_))) {
       freeze_tau(" (the embedding's direction lost its digits)");  // scaling and M stay valid
       stalls = 0;
       direction(1.0, 0.0, true);  // G = −Λ as set above: direction() only reads it
