@@ -80,31 +80,15 @@ void gram(ConstMatRef a, bool transpose, MatRef out) {
   mirror_lower(out);
 }
 
+namespace {
+
 // Rᵀ X R = Rᵀ H R + (Rᵀ H R)ᵀ with X = H + Hᵀ, H lower triangular: T = H R by dtrmm (half a
 // product), then Rᵀ T + Tᵀ R by dsyr2k (one triangle of two products): 1.5 n³ multiply–adds
-// instead of the 2 n³ of two dgemm, and the result exactly symmetric.
-void congruence_transposed(ConstMatRef r, ConstMatRef x, MatRef out) {
-  const int n = as_int(x.rows()), k = as_int(r.cols());
-  if (x.cols() != n || r.rows() != n || out.rows() != k || out.cols() != k)
-    throw std::invalid_argument("sdp: congruence_transposed with mismatched sizes");
-  if (k == 0) return;
-  if (n == 0) {
-    out.setZero();
-    return;
-  }
-  const Eigen::MatrixXd h = lower_half(x);
-  Eigen::MatrixXd t = r;
-  const double one = 1.0, zero = 0.0;
-  const int ldr = as_int(r.outerStride()), ldo = as_int(out.outerStride());
-  dtrmm_("L", "L", "N", "N", &n, &k, &one, h.data(), &n, t.data(), &n, 1, 1, 1, 1);
-  dsyr2k_("L", "T", &k, &n, &one, r.data(), &ldr, t.data(), &n, &zero, out.data(), &ldo, 1, 1);
-  mirror_lower(out);
-}
-
-// R X Rᵀ likewise: T = R H (dtrmm from the right), then T Rᵀ + R Tᵀ (dsyr2k).
-void congruence(ConstMatRef r, ConstMatRef x, MatRef out) {
-  const int n = as_int(x.rows()), k = as_int(r.rows());
-  if (x.cols() != n || r.cols() != n || out.rows() != k || out.cols() != k)
+// instead of the 2 n³ of two dgemm, and the result exactly symmetric.  R X Rᵀ (r_on_the_left)
+// likewise, with T = R H and T Rᵀ + R Tᵀ.
+void symmetric_congruence(ConstMatRef r, ConstMatRef x, MatRef out, bool r_on_the_left) {
+  const int n = as_int(x.rows()), k = as_int(r_on_the_left ? r.rows() : r.cols());
+  if (x.cols() != n || (r_on_the_left ? r.cols() : r.rows()) != n || out.rows() != k || out.cols() != k)
     throw std::invalid_argument("sdp: congruence with mismatched sizes");
   if (k == 0) return;
   if (n == 0) {
@@ -112,13 +96,24 @@ void congruence(ConstMatRef r, ConstMatRef x, MatRef out) {
     return;
   }
   const Eigen::MatrixXd h = lower_half(x);
-  Eigen::MatrixXd t = r;
+  Eigen::MatrixXd t = r;  // contiguous: leading dimension t.rows()
   const double one = 1.0, zero = 0.0;
-  const int ldr = as_int(r.outerStride()), ldo = as_int(out.outerStride());
-  dtrmm_("R", "L", "N", "N", &k, &n, &one, h.data(), &n, t.data(), &k, 1, 1, 1, 1);
-  dsyr2k_("L", "N", &k, &n, &one, t.data(), &k, r.data(), &ldr, &zero, out.data(), &ldo, 1, 1);
+  const int ldr = as_int(r.outerStride()), ldt = as_int(t.rows()), ldo = as_int(out.outerStride());
+  if (r_on_the_left) {
+    dtrmm_("R", "L", "N", "N", &k, &n, &one, h.data(), &n, t.data(), &ldt, 1, 1, 1, 1);
+    dsyr2k_("L", "N", &k, &n, &one, t.data(), &ldt, r.data(), &ldr, &zero, out.data(), &ldo, 1, 1);
+  } else {
+    dtrmm_("L", "L", "N", "N", &n, &k, &one, h.data(), &n, t.data(), &ldt, 1, 1, 1, 1);
+    dsyr2k_("L", "T", &k, &n, &one, r.data(), &ldr, t.data(), &ldt, &zero, out.data(), &ldo, 1, 1);
+  }
   mirror_lower(out);
 }
+
+}  // namespace
+
+void congruence_transposed(ConstMatRef r, ConstMatRef x, MatRef out) { symmetric_congruence(r, x, out, false); }
+
+void congruence(ConstMatRef r, ConstMatRef x, MatRef out) { symmetric_congruence(r, x, out, true); }
 
 bool cholesky(MatRef a) {
   const int n = as_int(a.rows()), lda = as_int(a.outerStride());
