@@ -85,6 +85,20 @@ TEST(DenseLapack, CongruencesReadTheLowerTriangleAndCheckSizes) {
   congruence(r, x, clean);
   congruence(r, spoiled, dirty);
   EXPECT_EQ(clean, dirty);
+  // A non-square R and strided views (leading dimensions larger than the row counts).
+  MatrixXd big_r = random_matrix(rng, 80, 80), big_out = MatrixXd::Zero(90, 90);
+  const auto tall = big_r.block(2, 3, 72, 66);  // 72×66
+  auto out66 = big_out.block(1, 1, 66, 66);
+  congruence_transposed(tall, x, out66);
+  const MatrixXd expect66 = tall.transpose() * x * tall;
+  EXPECT_LE((out66 - expect66).lpNorm<Eigen::Infinity>(), 1e-13 * 72 * expect66.lpNorm<Eigen::Infinity>());
+  EXPECT_EQ(MatrixXd(out66), MatrixXd(out66.transpose()));
+  const auto wide = big_r.block(4, 1, 66, 72);  // 66×72
+  congruence(wide, x, out66);
+  const MatrixXd expect_wide = wide * x * wide.transpose();
+  EXPECT_LE((out66 - expect_wide).lpNorm<Eigen::Infinity>(), 1e-13 * 72 * expect_wide.lpNorm<Eigen::Infinity>());
+  EXPECT_EQ(big_out(0, 0), 0.0);  // outside the view: untouched
+  EXPECT_EQ(big_out(67, 67), 0.0);
   MatrixXd wrong(3, 3);
   EXPECT_THROW(congruence(r, x, wrong), std::invalid_argument);
   EXPECT_THROW(congruence_transposed(r, x, wrong), std::invalid_argument);

@@ -1111,12 +1111,15 @@ void Solver::restore_direction() {
 // matrices are not formed in the end game (dτ = 0); freed here, so that nothing reads them stale.
 void Solver::freeze_tau(const char* why) {
   if (log_ && settings_.verbosity > 0) *log_ << "     end game: tau frozen" << why << '\n';
-  Iterate& start = end_game_start_.emplace();
-  start.x = x_, start.lpy = lp_.y, start.lpz = lp_.z, start.tau = tau_, start.kappa = kappa_;
-  start.err = std::max({err1_, err3_, std::fabs(err5_), err6_});
-  for (const auto& b : psd_) {
-    start.Y.push_back(b.Y), start.Z.push_back(b.Z);
-    start.Ly.push_back(b.Ly), start.Lz.push_back(b.Lz);
+  // Kept only if the end game can be abandoned (abandon_end_game): best_err_ never grows.
+  if (best_err_ > settings_.inaccurate_tolerance) {
+    Iterate& start = end_game_start_.emplace();
+    start.x = x_, start.lpy = lp_.y, start.lpz = lp_.z, start.tau = tau_, start.kappa = kappa_;
+    start.err = std::max({err1_, err3_, std::fabs(err5_), err6_});
+    for (const auto& b : psd_) {
+      start.Y.push_back(b.Y), start.Z.push_back(b.Z);
+      start.Ly.push_back(b.Ly), start.Lz.push_back(b.Lz);
+    }
   }
   fixed_tau_ = true;
   kappa_ = 0;
@@ -1127,9 +1130,10 @@ void Solver::freeze_tau(const char* why) {
 // The end game guessed wrong: τ was still on its way to 0 (a problem without an interior whose
 // τ paused for an iteration, qap6), and with τ frozen the iterate cannot reach the optimum.
 // Back to the iterate at which τ was frozen, with the embedding's directions and the end game
-// barred for the rest of the run.  Only when the run would otherwise end in numerical-error: an
-// end game that stalls below inaccurate_tolerance (control3, gpp100: 3e-8 to 7e-8) gains nothing
-// from ten more iterations of the embedding.  False when there is nothing to go back to.
+// barred for the rest of the run.  Only while the best errors seen (the solver's normalized
+// ones, as for every stopping rule) are above inaccurate_tolerance, where a stalled run would end
+// in numerical-error: an end game that stalls below it (control3, gpp100: 3e-8 to 7e-8) gains
+// nothing from ten more iterations of the embedding.  False when there is nothing to go back to.
 bool Solver::abandon_end_game() {
   if (!fixed_tau_ || !end_game_start_ || best_err_ <= settings_.inaccurate_tolerance) return false;
   if (log_ && settings_.verbosity > 0) *log_ << "     end game abandoned: back to the iterate where tau was frozen\n";
