@@ -262,6 +262,16 @@ double max_step_lp(const Vec& v, const Vec& dv) {
   return a;
 }
 
+// The iterate at which the end game froze τ (Solver::freeze_tau, abandon_end_game).  At namespace
+// scope: clang does not see a nested class with member initializers as constructible inside its
+// enclosing class, which std::optional's emplace needs.
+struct EndGameStart {
+  Vec x, lpy, lpz;
+  std::vector<Mat> Y, Z, Ly, Lz;
+  double tau = 0, kappa = 0;
+  double err = 0;  // its largest error
+};
+
 class Solver {
  public:
   Solver(const Problem& p, const Settings& s, std::ostream* log) : problem_(p), settings_(s), log_(log) {}
@@ -322,13 +332,7 @@ class Solver {
   double best_tau_ = 1;
   // The iterate at which τ was frozen, to go back to if the end game stalls (see run()), and
   // whether the end game is barred for the rest of the run after that.
-  struct Iterate {
-    Vec x, lpy, lpz;
-    std::vector<Mat> Y, Z, Ly, Lz;
-    double tau = 0, kappa = 0;
-    double err = 0;  // its largest error
-  };
-  std::optional<Iterate> end_game_start_;
+  std::optional<EndGameStart> end_game_start_;
   bool end_game_barred_ = false;
   bool abandon_end_game();
   double t_schur_ = 0, t_factor_ = 0, t_step_ = 0;
@@ -1113,7 +1117,7 @@ void Solver::freeze_tau(const char* why) {
   if (log_ && settings_.verbosity > 0) *log_ << "     end game: tau frozen" << why << '\n';
   // Kept only if the end game can be abandoned (abandon_end_game): best_err_ never grows.
   if (best_err_ > settings_.inaccurate_tolerance) {
-    Iterate& start = end_game_start_.emplace();
+    EndGameStart& start = end_game_start_.emplace();
     start.x = x_, start.lpy = lp_.y, start.lpz = lp_.z, start.tau = tau_, start.kappa = kappa_;
     start.err = std::max({err1_, err3_, std::fabs(err5_), err6_});
     for (const auto& b : psd_) {
@@ -1137,7 +1141,7 @@ void Solver::freeze_tau(const char* why) {
 bool Solver::abandon_end_game() {
   if (!fixed_tau_ || !end_game_start_ || best_err_ <= settings_.inaccurate_tolerance) return false;
   if (log_ && settings_.verbosity > 0) *log_ << "     end game abandoned: back to the iterate where tau was frozen\n";
-  Iterate& start = *end_game_start_;
+  EndGameStart& start = *end_game_start_;
   std::swap(x_, start.x), std::swap(lp_.y, start.lpy), std::swap(lp_.z, start.lpz);
   tau_ = start.tau, kappa_ = start.kappa;
   for (std::size_t k = 0; k < psd_.size(); ++k) {
