@@ -210,9 +210,11 @@ TEST(SdpSolver, AFailedEndGameIsAbandonedAndItsBestIterateKept) {
   const Result r = solve(p, s, &log);
   EXPECT_NE(log.str().find("end game: tau frozen"), std::string::npos) << log.str();
   EXPECT_NE(log.str().find("end game abandoned"), std::string::npos) << log.str();
-  // Barred after that: τ is frozen once.
-  const std::string frozen = "end game: tau frozen";
-  EXPECT_EQ(log.str().find(frozen, log.str().find(frozen) + 1), std::string::npos) << log.str();
+  // Barred after that: τ is frozen exactly once.
+  const std::string text = log.str(), frozen = "end game: tau frozen";
+  int freezes = 0;
+  for (auto at = text.find(frozen); at != std::string::npos; at = text.find(frozen, at + frozen.size())) ++freezes;
+  EXPECT_EQ(freezes, 1) << text;
   EXPECT_GT(r.info.iterations, kept.info.iterations);
   EXPECT_LE(worst(r.info), worst(kept.info)) << r.info.FullReport() << log.str();
   EXPECT_LE(worst(r.info), 2e-7) << r.info.FullReport();
