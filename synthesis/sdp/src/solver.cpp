@@ -1259,6 +1259,15 @@ Result Solver::run() {
   if (log_ && settings_.verbosity > 0)
     *log_ << " it      primal obj        dual obj   p.infeas  d.infeas       gap        mu       tau     kappa   step\n";
   double last_alpha = 0;
+  // Back to the iterate where τ was frozen (abandon_end_game), if that can still help: the stall
+  // count starts afresh, and τ is not known to have settled.
+  auto went_back = [&] {
+    if (!abandon_end_game()) return false;
+    stalls = 0;
+    previous_err = std::numeric_limits<double>::infinity();
+    last_alpha = 0;
+    return true;
+  };
   for (;; ++iter) {
     const auto ts = Clock::now();
     residuals();
@@ -1300,14 +1309,9 @@ Result Solver::run() {
     if (err < 0.9 * previous_err || cert_progress) stalls = 0;
     else ++stalls;
     // An end game that stalls, or whose errors grow tenfold past those where it started, is
-    // abandoned (abandon_end_game) if that can still help.
+    // abandoned.
     const bool end_game_ruined = fixed_tau_ && end_game_start_ && err > 10 * end_game_start_->err;
-    if ((stalls >= kStallIterations || end_game_ruined) && abandon_end_game()) {
-      stalls = 0;
-      previous_err = std::numeric_limits<double>::infinity();
-      last_alpha = 0;  // τ is not known to have settled
-      continue;
-    }
+    if ((stalls >= kStallIterations || end_game_ruined) && went_back()) continue;
     if (stalls >= kStallIterations) {
       status = Status::numerical_error;
       message = "no progress in " + std::to_string(kStallIterations) + " iterations";
@@ -1343,12 +1347,7 @@ Result Solver::run() {
     if (factored && !fixed_tau_) prepare_tau_elimination();
     t_factor_ += seconds_since(tf);
     if (!factored || (!fixed_tau_ && !q_.allFinite())) {
-      if (abandon_end_game()) {
-        stalls = 0;
-        previous_err = std::numeric_limits<double>::infinity();
-        last_alpha = 0;
-        continue;
-      }
+      if (went_back()) continue;
       status = Status::numerical_error;
       message = "the Schur complement could not be factored";
       break;
