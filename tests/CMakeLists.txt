@@ -1,16 +1,23 @@
-# Tests live under tests/<module>/.  Labels: `fast` (unit tests, also run under ASan+UBSan in CI),
-# `slow` (tests that take more than about 30 s under ASan+UBSan: their own executables, run in the
-# Release step of CI only), `cli` (the command line), `install` (find_package from an installed
-# tree), `sdplib` (the SDPLIB accuracy run).
+# Tests live under tests/<module>/.  Labels: `fast` (unit tests), `slow` (tests that take more than
+# about 30 s under ASan+UBSan: their own executables), `sanitize` (the executables CI also builds
+# and runs under ASan+UBSan: the modules at the bottom of the dependency graph), `cli` (the command
+# line), `install` (find_package from an installed tree), `sdplib` (the SDPLIB accuracy run).
 include(GoogleTest)
 
 function(trailercert_add_test name)
   # ENVIRONMENT: variables the tests run with, e.g. OPENBLAS_NUM_THREADS=1 where results depend on
   # OpenBLAS's rounding, which changes with its thread count.
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS;ENVIRONMENT" ${ARGN})
+  # KEEP_O3: the test's sources are compiled at the libraries' -O3 in Release (see below).
+  cmake_parse_arguments(T "KEEP_O3" "" "SOURCES;LIBS;LABELS;ENVIRONMENT" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   trailercert_use_build_flags(${name})
+  # Test code is compiled at -O1 in Release: the libraries it tests keep -O3, and the tests spend
+  # their time in them, while GCC's -O3 on the test sources was two fifths of their compile time
+  # (about 250 of the Release build's 1,390 CPU-seconds in CI).  The last -O on the command line wins.
+  if(NOT T_KEEP_O3)
+    target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
+  endif()
   # `slow` tests start first under ctest -j: a clean build has no CTestCostData.txt, and the
   # longest test (two minutes in Release) started last kept one core idle at the end of the run.
   set(cost 0)
@@ -29,8 +36,8 @@ function(trailercert_add_test name)
   file(WRITE "${label_script}"
        "if(${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${T_LABELS}\")\nendif()\n")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${label_script}")
-  if("fast" IN_LIST T_LABELS)
-    set_property(GLOBAL APPEND PROPERTY TRAILERCERT_FAST_TEST_TARGETS ${name})
+  if("sanitize" IN_LIST T_LABELS)
+    set_property(GLOBAL APPEND PROPERTY TRAILERCERT_SANITIZE_TEST_TARGETS ${name})
   endif()
 endfunction()
 
@@ -52,11 +59,12 @@ add_subdirectory(certificates)
 add_subdirectory(lattices)
 add_subdirectory(hybrid)
 
-# `fast_tests` builds what `ctest -L fast` runs and nothing else (no slow, sdplib or benchmark
-# executables): the sanitizer step of tools/run-tests.sh builds this target only, since an
-# unoptimized ASan + UBSan build of everything costs minutes for tests it never runs.  Every
-# trailercert_add_test(... LABELS fast) executable is listed automatically; a fast add_test()
-# that runs another target appends it to TRAILERCERT_FAST_TEST_TARGETS beside its add_test().
-get_property(trailercert_fast_test_targets GLOBAL PROPERTY TRAILERCERT_FAST_TEST_TARGETS)
-add_custom_target(fast_tests)
-add_dependencies(fast_tests ${trailercert_fast_test_targets})
+# `sanitize_tests` builds what `ctest -L sanitize` runs and nothing else: the sanitizer step of
+# tools/run-tests.sh builds this target only.  Every trailercert_add_test(... LABELS sanitize)
+# executable is listed automatically.  The label covers the certificate format and checker (the
+# code that reads untrusted files and decides), the SDP solver (raw BLAS and CHOLMOD buffers,
+# strided views) and the models; an ASan + UBSan build of the whole tree and its tests took
+# 11 minutes of CI's 25 on a 2-core machine, more than the 20-minute budget allows.
+get_property(trailercert_sanitize_test_targets GLOBAL PROPERTY TRAILERCERT_SANITIZE_TEST_TARGETS)
+add_custom_target(sanitize_tests)
+add_dependencies(sanitize_tests ${trailercert_sanitize_test_targets})

@@ -1,14 +1,14 @@
 trailercert_add_test(test_exact
   SOURCES test_exact.cpp
   LIBS trailercert::check trailercert_deps::gmpxx
-  LABELS fast)
+  LABELS "fast;sanitize")
 # The private arithmetic of the checker is tested directly.
 target_include_directories(test_exact PRIVATE ${PROJECT_SOURCE_DIR}/certificates/check/src)
 
 trailercert_add_test(test_check
   SOURCES test_check.cpp
   LIBS trailercert::check nlohmann_json::nlohmann_json
-  LABELS fast)
+  LABELS "fast;sanitize")
 target_compile_definitions(test_check PRIVATE
   TRAILERCERT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/certificates/examples")
 
@@ -17,7 +17,6 @@ target_compile_definitions(test_check PRIVATE
 add_test(NAME CheckerIndependence.LinksOnlyFormatModelsAndGmp
   COMMAND sh -c "[ -x \"$1\" ] || exit 1; ldd \"$1\" | grep -E 'nlopt|ipopt|cholmod|suitesparse' && exit 1; nm -C \"$1\" | grep -E 'trailercert::(sdp|lmi|lq|ldi|sim|report)::|trailercert::certify\\(|trailercert::certificate_json' && exit 1; exit 0" sh $<TARGET_FILE:trailercert-check>)
 set_tests_properties(CheckerIndependence.LinksOnlyFormatModelsAndGmp PROPERTIES LABELS "fast;cli")
-set_property(GLOBAL APPEND PROPERTY TRAILERCERT_FAST_TEST_TARGETS trailercert-check)  # see fast_tests
 
 # Every shipped example certificate passes `trailercert check` (the CI step users copy).
 file(GLOB TRAILERCERT_EXAMPLE_CERTIFICATES ${PROJECT_SOURCE_DIR}/certificates/examples/*.json)
@@ -35,7 +34,7 @@ set_tests_properties(CertificateSchema.ValidatesTheShippedCertificates PROPERTIE
 trailercert_add_test(test_check_hybrid
   SOURCES test_check_hybrid.cpp
   LIBS trailercert::check nlohmann_json::nlohmann_json
-  LABELS fast)
+  LABELS "fast;sanitize")
 add_test(NAME CertificateSchema.ValidatesHybridCertificates
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/validate_hybrid_schema.py
           ${PROJECT_SOURCE_DIR}/docs/certificate.schema.json ${PROJECT_SOURCE_DIR}/certificates/examples)

@@ -42,13 +42,11 @@ if(sdp_tool_lazy)
   list(GET sdp_tool_lazy 2 metis_soname)
   get_property(sdp_tool_archives GLOBAL PROPERTY TRAILERCERT_SDP_TOOL_ARCHIVES)
   find_package(Threads REQUIRED)
-  # Not `fast`: the sanitizer build has no lazy tool, and both builds must list the same fast tests.
   trailercert_add_test(test_lazy_libraries
     SOURCES test_lazy_libraries.cpp
     LIBS trailercert_sdp_lazy_libraries ${sdp_tool_archives} Threads::Threads Eigen3::Eigen
-    LABELS cli)
+    LABELS "cli;fast")
   target_compile_definitions(test_lazy_libraries PRIVATE TRAILERCERT_LAZY_BLAS="${blas_soname}"
                              TRAILERCERT_LAZY_LAPACK="${lapack_soname}" TRAILERCERT_LAZY_METIS="${metis_soname}")
   target_link_options(test_lazy_libraries PRIVATE LINKER:--as-needed)
 endif()
-set_property(GLOBAL APPEND PROPERTY TRAILERCERT_FAST_TEST_TARGETS trailercert-sdp)  # see fast_tests

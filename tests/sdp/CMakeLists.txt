@@ -1,7 +1,7 @@
 trailercert_add_test(test_sdp
   SOURCES test_sdpa_format.cpp test_solver.cpp test_dense_lapack.cpp test_small_dense.cpp test_block_terms.cpp
   LIBS trailercert::sdp
-  LABELS fast
+  LABELS "fast;sanitize"
   ENVIRONMENT OPENBLAS_NUM_THREADS=1)
 target_include_directories(test_sdp PRIVATE ${PROJECT_SOURCE_DIR}/synthesis/sdp/src)  # dense_lapack.hpp, small_dense.hpp, block_terms.hpp
 # SDPLIB accuracy: every file in ${TRAILERCERT_SHARED_DIR}/data/sdplib (skipped when absent).
