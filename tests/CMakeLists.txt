@@ -13,8 +13,8 @@ function(trailercert_add_test name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   trailercert_use_build_flags(${name})
   # Test code is compiled at -O1 in Release: the libraries it tests keep -O3, and the tests spend
-  # their time in them, while GCC's -O3 on the test sources was two fifths of their compile time
-  # (about 250 of the Release build's 1,390 CPU-seconds in CI).  The last -O on the command line wins.
+  # their time in them, while GCC compiles test sources at -O1 in three quarters of the time of
+  # -O3 (test_sdp: 51 s against 68 s).  The last -O on the command line wins.
   if(NOT T_KEEP_O3)
     target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
   endif()
@@ -64,7 +64,7 @@ add_subdirectory(hybrid)
 # executable is listed automatically.  The label covers the certificate format and checker (the
 # code that reads untrusted files and decides), the SDP solver (raw BLAS and CHOLMOD buffers,
 # strided views) and the models; an ASan + UBSan build of the whole tree and its tests took
-# 11 minutes of CI's 25 on a 2-core machine, more than the 20-minute budget allows.
+# 11 of the suite's 25 minutes on a 2-core machine, over CI's 20-minute budget.
 get_property(trailercert_sanitize_test_targets GLOBAL PROPERTY TRAILERCERT_SANITIZE_TEST_TARGETS)
 add_custom_target(sanitize_tests)
 add_dependencies(sanitize_tests ${trailercert_sanitize_test_targets})
