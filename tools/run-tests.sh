@@ -34,9 +34,9 @@ cmake -S . -B build-sanitize $(generator build-sanitize) -DCMAKE_CXX_COMPILER=cl
   -DTRAILERCERT_SANITIZE=ON -DTRAILERCERT_WERROR=ON -DCMAKE_UNITY_BUILD=ON
 cmake --build build-sanitize -j "$jobs" --target sanitize_tests
 # CheckMutations.* check the whole default certificate once per mutation: 2-3 s a check under
-# ASan at -O0, 130-160 CPU-seconds in all, the largest share of this step.  They run in Release.
-# Under the sanitizers the checker's paths stay covered by Check.* (every shipped certificate
-# whole), CheckMalformed.*, the hybrid checker's mutations (test_check_hybrid) and the fuzzer.
+# ASan at -O0, 130-160 CPU-seconds in all, the largest share of this step.  They run in Release;
+# here CheckRejections.* rejects every claim of the smallest shipped certificate instead, beside
+# Check.* (every shipped certificate whole), CheckMalformed.* and the fuzzer.
 skip='^CheckMutations\.'
 # A sanitize test whose executable sanitize_tests missed would silently vanish from
 # `ctest -L sanitize`: both builds must list the same sanitize tests.
@@ -47,7 +47,7 @@ if [ "$(count build)" -ne "$(count build-sanitize)" ]; then
 fi
 step "sanitizer tests"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build-sanitize -L sanitize -E "$skip" -j "$jobs" --output-on-failure --timeout 1200
+  ctest --test-dir build-sanitize -L sanitize -E "$skip" -j "$jobs" --output-on-failure --timeout 1200 --no-tests=error
 
 # 40 CPU-seconds of fuzzing, spread over the cores: fork mode runs one fuzzing process per core on
 # the shared corpus and stops at the first crash, with a non-zero exit.

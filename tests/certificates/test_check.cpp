@@ -33,6 +33,12 @@ const json& truck() {
   return doc;
 }
 
+// The smallest shipped certificate: 2 states, 2 vertices, 2 boxes.
+const json& bicycle() {
+  static const json doc = json::parse(slurp(kExamples / "bicycle-backward.json"));
+  return doc;
+}
+
 Result check_json(const json& doc) { return check_certificate(doc.dump(), "<mutant>"); }
 
 Result mutate(const std::function<void(json&)>& change, const json& original = truck()) {
@@ -77,6 +83,39 @@ TEST(Check, EveryShippedCertificatePasses) {
   EXPECT_EQ(r.vertices, 1024U);
   EXPECT_EQ(r.varying_entries, 10U);
   EXPECT_EQ(r.states, 4U);
+}
+
+// Every claim's rejection on the smallest certificate.  CI runs this under ASan + UBSan, and
+// CheckMutations.* below (the same rejections on the 1,024-vertex truck certificate, 2-3 s a check
+// there) in Release only (tools/run-tests.sh).
+TEST(CheckRejections, EveryClaimOfTheSmallestCertificate) {
+  const json& b = bicycle();
+  ASSERT_EQ(check_json(b).verdict, Verdict::valid);
+  Result r = mutate([](json& d) { d["controller"]["K"][0][1] = hex(-value(d["controller"]["K"][0][1])); }, b);
+  EXPECT_EQ(r.claim, "vertex-lmi") << r.Summary();
+  EXPECT_NE(r.detail.find("pivot"), std::string::npos) << r.Summary();
+  r = mutate([](json& d) { d["decay_rate"] = "1"; }, b);
+  EXPECT_EQ(r.claim, "vertex-lmi") << r.Summary();
+  r = mutate([](json& d) { d["margins"]["perturbation_bound"] = "0"; }, b);
+  EXPECT_EQ(r.claim, "perturbation") << r.Summary();
+  r = mutate([](json& d) { d["lyapunov"]["P"][0][0] = "-1"; }, b);
+  EXPECT_EQ(r.claim, "lyapunov") << r.Summary();
+  r = mutate([](json& d) { d["ldi"]["proof"]["boxes"].erase(d["ldi"]["proof"]["boxes"].begin()); }, b);
+  EXPECT_EQ(r.claim, "coverage") << r.Summary();
+  EXPECT_NE(r.detail.find("in no box"), std::string::npos) << r.Summary();
+  const Varying e = first_varying(b);
+  ASSERT_FALSE(e.matrix.empty());
+  const double v0 = value(b["ldi"]["vertices"][0][e.matrix][e.row][e.col]);
+  const double v1 = value(b["ldi"]["vertices"][1][e.matrix][e.row][e.col]);
+  const std::size_t hi = v1 > v0 ? 1 : 0;
+  // The upper end of the varying entry's range moved to its middle: the vertices still are the
+  // corners of their (smaller) box, which no longer encloses the proved one.
+  r = mutate([&](json& d) { d["ldi"]["vertices"][hi][e.matrix][e.row][e.col] = hex(0.5 * (v0 + v1)); }, b);
+  EXPECT_EQ(r.claim, "enclosure") << r.Summary();
+  EXPECT_NE(r.detail.find("sticks out by"), std::string::npos) << r.Summary();
+  // Swapped rows of one vertex's A: entries that do not vary differ between the vertices.
+  r = mutate([](json& d) { std::swap(d["ldi"]["vertices"][1]["A"][0], d["ldi"]["vertices"][1]["A"][1]); }, b);
+  EXPECT_EQ(r.claim, "vertices") << r.Summary();
 }
 
 TEST(CheckMutations, LyapunovMatrix) {

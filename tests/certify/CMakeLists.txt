@@ -1,4 +1,4 @@
-# The cheap input checks run everywhere (`fast`); the whole certify job on the default truck takes
+# The cheap input checks are `fast`; the whole certify job on the default truck takes
 # 40 s to 2.5 min a test under ASan + UBSan, so it is its own executable, labelled `slow`:
 # CI runs it in the Release step only.
 trailercert_add_test(test_certify

@@ -1,4 +1,4 @@
-// The certify job's input checks (cheap; label `fast`, also run under the sanitizers).  The whole
+// The certify job's input checks (cheap; label `fast`).  The whole
 // job on the default truck is in test_certify_slow.cpp: minutes under ASan, so label `slow`.
 #include <gtest/gtest.h>
 

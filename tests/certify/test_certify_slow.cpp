@@ -2,8 +2,7 @@
 // claims hold in double precision, the JSON carries the keys other tools rely on with exact
 // hex floats, and a parameter set that is too wide ends "not certified".  Each test runs the
 // full pipeline (LDI proof, SDP, exact check): 0.6 to 3 s in Release, but 40 s to 2.5 min
-// under ASan + UBSan, so these are labelled `slow`: the Release step of CI runs them, the
-// sanitizer step (`ctest -L fast`) does not.
+// under ASan + UBSan, so these are their own executable, labelled `slow`.
 #include <gtest/gtest.h>
 
 #include <cstdlib>

@@ -10,10 +10,7 @@ target_compile_definitions(test_hybrid PRIVATE
 trailercert_add_test(test_hybrid_lattice
   SOURCES test_hybrid_lattice.cpp
   LIBS trailercert::hybrid trailercert::lattices trailercert::models trailercert::check
-  LABELS "slow"
-  # The longest test of the suite spends its time in templates of the headers it includes: at
-  # -O1 it took 81 s instead of 65 s.
-  KEEP_O3)
+  LABELS "slow")
 target_compile_definitions(test_hybrid_lattice PRIVATE
   TRAILERCERT_VEHICLES_DIR="${PROJECT_SOURCE_DIR}/models/vehicles"
   TRAILERCERT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,6 +1,6 @@
 // The thesis's LMI problems at scale: a 1,024-vertex box LDI, synthesized and then analysed.
-// About 1.5 s in Release, about two minutes under ASan + UBSan, so labelled `slow`: the Release
-// step of CI runs it, the sanitizer step (`ctest -L fast`) does not.
+// About 1.5 s in Release, about two minutes under ASan + UBSan, so it is its own executable,
+// labelled `slow`.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,5 +1,5 @@
 # A small lattice for the tests: few maneuvers, coarse collocation, so that it solves in well
-# under a second (also under sanitizers).
+# under a second.
 name: tiny test lattice
 resolution: 1.0
 headings: [[1, 0], [2, 1], [1, 1], [1, 2], [0, 1], [-1, 2], [-1, 1], [-2, 1],
