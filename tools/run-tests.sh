@@ -33,21 +33,16 @@ step "ASan + UBSan build (clang), the sanitize tests"
 cmake -S . -B build-sanitize $(generator build-sanitize) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG=-g1 \
   -DTRAILERCERT_SANITIZE=ON -DTRAILERCERT_WERROR=ON -DCMAKE_UNITY_BUILD=ON
 cmake --build build-sanitize -j "$jobs" --target sanitize_tests
-# CheckMutations.* check the whole default certificate once per mutation: 2-3 s a check under
-# ASan at -O0, 130-160 CPU-seconds in all, the largest share of this step.  They run in Release;
-# here CheckRejections.* rejects every claim of the smallest shipped certificate instead, beside
-# Check.* (every shipped certificate whole), CheckMalformed.* and the fuzzer.
-skip='^CheckMutations\.'
 # A sanitize test whose executable sanitize_tests missed would silently vanish from
 # `ctest -L sanitize`: both builds must list the same sanitize tests.
-count() { ctest --test-dir "$1" -N -L sanitize -E "$skip" | grep -c ' Test *#'; }
+count() { ctest --test-dir "$1" -N -L sanitize | grep -c ' Test *#'; }
 if [ "$(count build)" -ne "$(count build-sanitize)" ]; then
   echo "run-tests: the sanitizer build has $(count build-sanitize) sanitize tests, the Release build $(count build)" >&2
   exit 1
 fi
 step "sanitizer tests"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build-sanitize -L sanitize -E "$skip" -j "$jobs" --output-on-failure --timeout 1200 --no-tests=error
+  ctest --test-dir build-sanitize -L sanitize -j "$jobs" --output-on-failure --timeout 1200 --no-tests=error
 
 # 40 CPU-seconds of fuzzing, spread over the cores: fork mode runs one fuzzing process per core on
 # the shared corpus and stops at the first crash, with a non-zero exit.

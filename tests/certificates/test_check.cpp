@@ -1,73 +1,18 @@
-// The independent checker: every shipped certificate passes; one mutation at a time is rejected
-// with the claim it breaks (or accepted when the claims stay true); malformed input is exit 2,
-// never a crash.
-#include <filesystem>
-#include <fstream>
-#include <functional>
+// The independent checker: every shipped certificate passes; a mutation of each claim of the
+// smallest certificate is rejected with that claim (test_check_mutations.cpp mutates the default
+// certificate); malformed input is exit 2, never a crash.
 #include <limits>
-#include <sstream>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
-#include "trailercert/certificate_format.hpp"
-#include "trailercert/check.hpp"
+#include "check_test_support.hpp"
 
 namespace trailercert::check {
 namespace {
 
-namespace fs = std::filesystem;
-using nlohmann::json;
-const fs::path kExamples = TRAILERCERT_EXAMPLES_DIR;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-const json& truck() {
-  static const json doc = json::parse(slurp(kExamples / "truck-dolly-trailer-backward.json"));
-  return doc;
-}
-
-// The smallest shipped certificate: 2 states, 2 vertices, 2 boxes.
-const json& bicycle() {
-  static const json doc = json::parse(slurp(kExamples / "bicycle-backward.json"));
-  return doc;
-}
-
-Result check_json(const json& doc) { return check_certificate(doc.dump(), "<mutant>"); }
-
-Result mutate(const std::function<void(json&)>& change, const json& original = truck()) {
-  json doc = original;
-  change(doc);
-  return check_json(doc);
-}
-
-double value(const json& v) { return std::strtod(v.get<std::string>().c_str(), nullptr); }
-std::string hex(double x) { return certificate::hex_float(x); }
-
-// Index of a vertex entry that varies (differs between vertices 0 and some other vertex).
-struct Varying {
-  std::string matrix;
-  std::size_t row = 0, col = 0;
-};
-Varying first_varying(const json& doc) {
-  const json& v = doc["ldi"]["vertices"];
-  for (const char* m : {"A", "B"}) {
-    for (std::size_t i = 0; i < v[0][m].size(); ++i) {
-      for (std::size_t j = 0; j < v[0][m][i].size(); ++j) {
-        for (const json& other : v) {
-          if (other[m][i][j] != v[0][m][i][j]) return {m, i, j};
-        }
-      }
-    }
-  }
-  return {};
-}
+using namespace test_support;
 
 TEST(Check, EveryShippedCertificatePasses) {
   int count = 0;
@@ -86,8 +31,8 @@ TEST(Check, EveryShippedCertificatePasses) {
 }
 
 // Every claim's rejection on the smallest certificate.  CI runs this under ASan + UBSan, and
-// CheckMutations.* below (the same rejections on the 1,024-vertex truck certificate, 2-3 s a check
-// there) in Release only (tools/run-tests.sh).
+// CheckMutations.* (test_check_mutations.cpp: the same rejections on the 1,024-vertex truck
+// certificate, 2-3 s a check there) in Release only.
 TEST(CheckRejections, EveryClaimOfTheSmallestCertificate) {
   const json& b = bicycle();
   ASSERT_EQ(check_json(b).verdict, Verdict::valid);
@@ -116,173 +61,6 @@ TEST(CheckRejections, EveryClaimOfTheSmallestCertificate) {
   // Swapped rows of one vertex's A: entries that do not vary differ between the vertices.
   r = mutate([](json& d) { std::swap(d["ldi"]["vertices"][1]["A"][0], d["ldi"]["vertices"][1]["A"][1]); }, b);
   EXPECT_EQ(r.claim, "vertices") << r.Summary();
-}
-
-TEST(CheckMutations, LyapunovMatrix) {
-  // Asymmetric P (one off-diagonal digit, or swapped rows) is rejected.
-  Result r = mutate([](json& d) { d["lyapunov"]["P"][1][2] = hex(std::nextafter(value(d["lyapunov"]["P"][1][2]), 1e9)); });
-  EXPECT_EQ(r.verdict, Verdict::invalid);
-  EXPECT_EQ(r.claim, "lyapunov");
-  r = mutate([](json& d) { std::swap(d["lyapunov"]["P"][0], d["lyapunov"]["P"][1]); });
-  EXPECT_EQ(r.claim, "lyapunov");
-  // P not definite.
-  r = mutate([](json& d) { d["lyapunov"]["P"][0][0] = "-1"; });
-  EXPECT_EQ(r.claim, "lyapunov") << r.Summary();
-  // A symmetric change of the last digit of a diagonal entry leaves every claim true.
-  r = mutate([](json& d) { d["lyapunov"]["P"][3][3] = hex(std::nextafter(value(d["lyapunov"]["P"][3][3]), 1e9)); });
-  EXPECT_EQ(r.verdict, Verdict::valid) << r.Summary();
-}
-
-TEST(CheckMutations, GainDecayRateAndMargins) {
-  Result r = mutate([](json& d) { d["controller"]["K"][0][1] = hex(-value(d["controller"]["K"][0][1])); });
-  EXPECT_EQ(r.claim, "vertex-lmi") << r.Summary();
-  EXPECT_NE(r.where.find("vertex"), std::string::npos);
-  EXPECT_NE(r.detail.find("pivot"), std::string::npos);
-  r = mutate([](json& d) { d["controller"]["K"][0][1] = hex(std::nextafter(value(d["controller"]["K"][0][1]), 0.0)); });
-  EXPECT_EQ(r.verdict, Verdict::valid) << r.Summary();  // one ulp of K: still a valid certificate
-
-  r = mutate([](json& d) { d["decay_rate"] = "1"; });
-  EXPECT_EQ(r.claim, "vertex-lmi");
-  r = mutate([](json& d) { d["decay_rate"] = "0"; });
-  EXPECT_EQ(r.claim, "vertex-lmi");
-  r = mutate([](json& d) { d["decay_rate"] = "1/200"; });  // a smaller decay rate is a weaker claim
-  EXPECT_EQ(r.verdict, Verdict::valid) << r.Summary();
-
-  r = mutate([](json& d) { d["margins"]["vertices"] = "1"; });
-  EXPECT_EQ(r.claim, "vertex-lmi");
-  r = mutate([](json& d) { d["margins"]["vertices"] = d["margins"]["perturbation_bound"]; });
-  EXPECT_EQ(r.claim, "perturbation");
-  r = mutate([](json& d) { d["margins"]["perturbation_bound"] = "0"; });
-  EXPECT_EQ(r.claim, "perturbation");
-  r = mutate([](json& d) { d["ldi"]["fixed_radius"]["A"][0][0] = "1/1000"; });
-  EXPECT_EQ(r.claim, "perturbation");
-  r = mutate([](json& d) { d["margins"]["lyapunov"] = "2"; });  // P is normalized to lambda_min = 1
-  EXPECT_EQ(r.claim, "lyapunov");
-  r = mutate([](json& d) { d["margins"]["lyapunov"] = "1/4"; });
-  EXPECT_EQ(r.verdict, Verdict::valid);
-}
-
-TEST(CheckMutations, Vertices) {
-  const Varying e = first_varying(truck());
-  ASSERT_FALSE(e.matrix.empty());
-  // One vertex moved off the corners (to the middle of the entry's range).
-  auto range = [&](const json& d) {
-    double lo = value(d["ldi"]["vertices"][0][e.matrix][e.row][e.col]), hi = lo;
-    for (const json& v : d["ldi"]["vertices"]) {
-      lo = std::min(lo, value(v[e.matrix][e.row][e.col]));
-      hi = std::max(hi, value(v[e.matrix][e.row][e.col]));
-    }
-    return std::make_pair(lo, hi);
-  };
-  Result r = mutate([&](json& d) {
-    const auto [lo, hi] = range(d);
-    d["ldi"]["vertices"][5][e.matrix][e.row][e.col] = hex(0.5 * (lo + hi));
-  });
-  EXPECT_EQ(r.claim, "vertices") << r.Summary();
-  EXPECT_EQ(r.where, "vertex 5");
-  // A dropped vertex, a duplicated one.
-  r = mutate([](json& d) { d["ldi"]["vertices"].erase(d["ldi"]["vertices"].begin() + 17); });
-  EXPECT_EQ(r.claim, "vertices");
-  r = mutate([](json& d) { d["ldi"]["vertices"][17] = d["ldi"]["vertices"][18]; });
-  EXPECT_EQ(r.claim, "vertices");
-  // Swapped rows of one vertex's A.
-  r = mutate([](json& d) { std::swap(d["ldi"]["vertices"][3]["A"][1], d["ldi"]["vertices"][3]["A"][2]); });
-  EXPECT_EQ(r.claim, "vertices");
-  // The range of a varying entry shrunk at every vertex: the enclosure no longer fits.
-  r = mutate([&](json& d) {
-    const auto [lo, hi] = range(d);
-    for (json& v : d["ldi"]["vertices"]) {
-      json& x = v[e.matrix][e.row][e.col];
-      if (value(x) == hi) x = hex(0.5 * (lo + hi));
-    }
-  });
-  EXPECT_EQ(r.claim, "enclosure") << r.Summary();
-  EXPECT_NE(r.where.find("entry"), std::string::npos);
-  EXPECT_NE(r.detail.find("sticks out by"), std::string::npos);
-  // Exact rationals instead of hex floats: "0" for 0x0p+0 is the same number; 1/100 is a little
-  // less than the double 0.01 that was certified, a weaker claim: both valid.
-  r = mutate([](json& d) {
-    for (json& v : d["ldi"]["vertices"]) v["A"][0][0] = "0";
-    d["decay_rate"] = "1/100";
-  });
-  EXPECT_EQ(r.verdict, Verdict::valid) << r.Summary();
-  r = mutate([](json& d) { d["margins"]["lmi_synthesis"] = "anything: informational"; });
-  EXPECT_EQ(r.verdict, Verdict::valid);
-}
-
-TEST(CheckMutations, BoxesAndParameterSet) {
-  Result r = mutate([](json& d) { d["ldi"]["proof"]["boxes"].erase(d["ldi"]["proof"]["boxes"].begin() + 100); });
-  EXPECT_EQ(r.claim, "coverage") << r.Summary();
-  EXPECT_NE(r.detail.find("in no box"), std::string::npos);
-  r = mutate([](json& d) {
-    json& hi = d["ldi"]["proof"]["boxes"][7]["hi"][0];
-    json& lo = d["ldi"]["proof"]["boxes"][7]["lo"][0];
-    hi = hex(value(lo) + 0.75 * (value(hi) - value(lo)));  // no longer covers its part
-  });
-  EXPECT_EQ(r.claim, "coverage") << r.Summary();
-  r = mutate([](json& d) { d["ldi"]["proof"]["boxes"].push_back(d["ldi"]["proof"]["boxes"][0]); });
-  EXPECT_EQ(r.verdict, Verdict::valid) << r.Summary();  // a repeated box covers nothing less
-  r = mutate([](json& d) { d["ldi"]["proof"]["boxes"] = json::array(); });
-  EXPECT_EQ(r.claim, "coverage");
-  // A larger declared set is not covered; a smaller one leaves boxes outside it.
-  r = mutate([](json& d) {
-    d["parameter_set"]["max_curvature"] = hex(value(d["parameter_set"]["max_curvature"]) * 1.01);
-    d["parameter_set"].erase("lower");
-    d["parameter_set"].erase("upper");
-  });
-  EXPECT_EQ(r.claim, "coverage") << r.Summary();
-  r = mutate([](json& d) {
-    d["parameter_set"]["joint_band"][0] = hex(0.005);
-    d["parameter_set"].erase("lower");
-    d["parameter_set"].erase("upper");
-  });
-  EXPECT_EQ(r.claim, "coverage") << r.Summary();
-  // Inconsistent redundant bounds are malformed.
-  r = mutate([](json& d) { d["parameter_set"]["lower"][0] = "0"; });
-  EXPECT_EQ(r.verdict, Verdict::malformed);
-}
-
-TEST(CheckMutations, GeometryAndDirection) {
-  Result r = mutate([](json& d) { d["vehicle"]["truck"]["hitch_offset"] = hex(1.5); });
-  EXPECT_EQ(r.claim, "enclosure") << r.Summary();
-  // The error model is written in the truck's curvature: the wheelbase only converts steering
-  // angles, so changing it leaves the claims true.
-  r = mutate([](json& d) { d["vehicle"]["truck"]["wheelbase"] = hex(4.0); });
-  EXPECT_EQ(r.verdict, Verdict::valid) << r.Summary();
-  r = mutate([](json& d) { d["vehicle"]["trailers"][0]["length"] = hex(3.5); });
-  EXPECT_EQ(r.claim, "enclosure") << r.Summary();
-  r = mutate([](json& d) { d["direction"] = "forward"; });
-  EXPECT_EQ(r.verdict, Verdict::invalid) << r.Summary();
-  // The last trailer's hitch offset has no effect on the kinematics: the claims stay true.
-  r = mutate([](json& d) { d["vehicle"]["trailers"][1]["hitch_offset"] = hex(0.5); });
-  EXPECT_EQ(r.verdict, Verdict::valid) << r.Summary();
-  // A trailer dropped: the matrices no longer have the right size.
-  r = mutate([](json& d) { d["vehicle"]["trailers"].erase(d["vehicle"]["trailers"].begin()); });
-  EXPECT_EQ(r.verdict, Verdict::malformed);
-  r = mutate([](json& d) { d["vehicle"]["truck"]["wheelbase"] = hex(-4.6); });
-  EXPECT_EQ(r.verdict, Verdict::malformed);
-  EXPECT_EQ(r.where, "vehicle");
-}
-
-TEST(CheckMutations, VersionsAndIdentity) {
-  Result r = mutate([](json& d) { d["format_version"] = 2; });
-  EXPECT_EQ(r.verdict, Verdict::malformed);
-  EXPECT_NE(r.detail.find("unknown version 2"), std::string::npos);
-  r = mutate([](json& d) { d["model"]["version"] = 2; });
-  EXPECT_EQ(r.verdict, Verdict::malformed);
-  r = mutate([](json& d) { d["model"]["id"] = "bicycle-kinematic"; });
-  EXPECT_EQ(r.verdict, Verdict::malformed);
-  r = mutate([](json& d) { d["format"] = "other"; });
-  EXPECT_EQ(r.verdict, Verdict::malformed);
-  // Versions that would wrap around in a narrower integer type are not version 1.
-  for (const json& v : {json(4294967297LL), json(-4294967295LL), json(-1), json(1.0)}) {
-    r = mutate([&](json& d) { d["format_version"] = v; });
-    EXPECT_EQ(r.verdict, Verdict::malformed) << v.dump();
-    r = mutate([&](json& d) { d["model"]["version"] = v; });
-    EXPECT_EQ(r.verdict, Verdict::malformed) << v.dump();
-  }
-  r = mutate([](json& d) { d["tool"] = "anything"; });  // informational
-  EXPECT_EQ(r.verdict, Verdict::valid);
 }
 
 // ---- Malformed input ------------------------------------------------------------------------
