@@ -23,6 +23,8 @@ void dgemm_(const char*, const char*, const int*, const int*, const int*, const 
             const double*, const int*, const double*, double*, const int*);
 void dgemv_(const char*, const int*, const int*, const double*, const double*, const int*, const double*, const int*,
             const double*, double*, const int*);
+void dsymv_(const char*, const int*, const double*, const double*, const int*, const double*, const int*,
+            const double*, double*, const int*);
 void dsyrk_(const char*, const char*, const int*, const int*, const double*, const double*, const int*, const double*,
             double*, const int*);
 void dsyr2k_(const char*, const char*, const int*, const int*, const double*, const double*, const int*,
@@ -43,7 +45,6 @@ void ztrsm_(const char*, const char*, const char*, const char*, const int*, cons
 void ztrsv_(const char*, const char*, const char*, const int*, const cd*, const int*, cd*, const int*);
 void dpotrf_(const char*, const int*, double*, const int*, int*);
 void zpotrf_(const char*, const int*, cd*, const int*, int*);
-void dpotrs_(const char*, const int*, const int*, const double*, const int*, double*, const int*, int*);
 void dsyevd_(const char*, const char*, const int*, double*, const int*, double*, double*, const int*, int*,
              const int*, int*);
 }
@@ -124,6 +125,15 @@ TEST(LazyLibraries, RealBlasForwardsEveryArgument) {
   const VectorXd expect_y = alpha * a.topRows(m).transpose() * strided(x, m, incx) + beta * strided(y, n, incy);
   dgemv_("T", &m, &n, &alpha, a.data(), &ld, x.data(), &incx, &beta, y.data(), &incy);
   EXPECT_LE((strided(y, n, incy) - expect_y).cwiseAbs().maxCoeff(), kTol);
+
+  // y = α S x + β y for the symmetric S of which only the upper triangle is read, strides 2 and 3.
+  MatrixXd sym = random_matrix(ld, n, rng);
+  const MatrixXd upper_s = sym.topRows(n).triangularView<Eigen::Upper>();
+  const MatrixXd full_s = upper_s + MatrixXd(upper_s.triangularView<Eigen::StrictlyUpper>()).transpose();
+  VectorXd sx = VectorXd::LinSpaced(2 * n, -2, 1), sy = VectorXd::LinSpaced(3 * n, 1, 3);
+  const VectorXd expect_sy = alpha * full_s * strided(sx, n, incx) + beta * strided(sy, n, incy);
+  dsymv_("U", &n, &alpha, sym.data(), &ld, sx.data(), &incx, &beta, sy.data(), &incy);
+  EXPECT_LE((strided(sy, n, incy) - expect_sy).cwiseAbs().maxCoeff(), kTol);
 
   // Lower triangle of C = α A Aᵀ + β C, A n×k.
   MatrixXd s = random_matrix(ld, n, rng);
@@ -211,7 +221,7 @@ TEST(LazyLibraries, ComplexBlasForwardsEveryArgument) {
 
 TEST(LazyLibraries, LapackForwardsEveryArgument) {
   std::mt19937 rng(3);
-  const int n = 6, ld = 8, nrhs = 2;
+  const int n = 6, ld = 8;
   MatrixXd g = random_matrix(n, n, rng);
   MatrixXd spd = MatrixXd::Zero(ld, n);
   spd.topRows(n) = g * g.transpose() + MatrixXd::Identity(n, n);
@@ -221,11 +231,6 @@ TEST(LazyLibraries, LapackForwardsEveryArgument) {
   ASSERT_EQ(info, 0);
   const MatrixXd l = spd.topRows(n).triangularView<Eigen::Lower>();
   EXPECT_LE((l * l.transpose() - original).cwiseAbs().maxCoeff(), 1e-12);
-  MatrixXd b = random_matrix(ld, nrhs, rng);
-  const MatrixXd expect = original.ldlt().solve(b.topRows(n));
-  dpotrs_("L", &n, &nrhs, spd.data(), &ld, b.data(), &ld, &info);
-  EXPECT_EQ(info, 0);
-  EXPECT_LE((b.topRows(n) - expect).cwiseAbs().maxCoeff(), 1e-11);
 
   // Workspace query, then the eigendecomposition.
   MatrixXd vectors = MatrixXd::Zero(ld, n);

@@ -1,9 +1,10 @@
 trailercert_add_test(test_sdp
   SOURCES test_sdpa_format.cpp test_solver.cpp test_dense_lapack.cpp test_small_dense.cpp test_block_terms.cpp
+          test_schur.cpp
   LIBS trailercert::sdp
   LABELS "fast;sanitize"
   ENVIRONMENT OPENBLAS_NUM_THREADS=1)
-target_include_directories(test_sdp PRIVATE ${PROJECT_SOURCE_DIR}/synthesis/sdp/src)  # dense_lapack.hpp, small_dense.hpp, block_terms.hpp
+target_include_directories(test_sdp PRIVATE ${PROJECT_SOURCE_DIR}/synthesis/sdp/src)  # dense_lapack.hpp, small_dense.hpp, block_terms.hpp, schur.hpp
 # SDPLIB accuracy: every file in ${TRAILERCERT_SHARED_DIR}/data/sdplib (skipped when absent).
 trailercert_add_test(test_sdplib
   SOURCES test_sdplib.cpp

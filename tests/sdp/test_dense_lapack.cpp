@@ -154,5 +154,25 @@ TEST(DenseLapack, CholeskyFactorsSolvesAndRejectsIndefiniteMatrices) {
   EXPECT_THROW(cholesky(wrong), std::invalid_argument);
 }
 
+// y = A x from A's upper triangle alone (the lower one holds the Schur complement's factor).
+TEST(DenseLapack, SymmetricMultiplyReadsTheUpperTriangle) {
+  std::mt19937 rng(13);
+  for (Eigen::Index n : {0, 1, 9, 230}) {
+    const MatrixXd g = random_matrix(rng, n, n);
+    const MatrixXd a = g + g.transpose();
+    MatrixXd stored = a;
+    stored.triangularView<Eigen::StrictlyLower>().setConstant(-7.0);
+    const VectorXd x = random_matrix(rng, n, 1);
+    VectorXd y;
+    symmetric_multiply_upper(stored, x, y);
+    ASSERT_EQ(y.size(), n);
+    if (n > 0) {
+      EXPECT_LE((y - a * x).lpNorm<Eigen::Infinity>(), 1e-12 * (1 + (a * x).lpNorm<Eigen::Infinity>())) << n;
+    }
+  }
+  VectorXd y;
+  EXPECT_THROW(symmetric_multiply_upper(MatrixXd(3, 3), VectorXd(4), y), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace trailercert::sdp::detail

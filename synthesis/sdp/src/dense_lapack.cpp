@@ -18,8 +18,10 @@ void dsyr2k_(const char* uplo, const char* trans, const int* n, const int* k, co
 void dtrmm_(const char* side, const char* uplo, const char* transa, const char* diag, const int* m, const int* n,
             const double* alpha, const double* a, const int* lda, double* b, const int* ldb, std::size_t side_len,
             std::size_t uplo_len, std::size_t transa_len, std::size_t diag_len);
-void dpotrs_(const char* uplo, const int* n, const int* nrhs, const double* a, const int* lda, double* b,
-             const int* ldb, int* info, std::size_t uplo_len);
+void dtrsv_(const char* uplo, const char* trans, const char* diag, const int* n, const double* a, const int* lda,
+            double* x, const int* incx, std::size_t uplo_len, std::size_t trans_len, std::size_t diag_len);
+void dsymv_(const char* uplo, const int* n, const double* alpha, const double* a, const int* lda, const double* x,
+            const int* incx, const double* beta, double* y, const int* incy, std::size_t uplo_len);
 void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info, std::size_t uplo_len);
 void dsyevd_(const char* jobz, const char* uplo, const int* n, double* a, const int* lda, double* w, double* work,
              const int* lwork, int* iwork, const int* liwork, int* info, std::size_t jobz_len,
@@ -126,13 +128,26 @@ bool cholesky(MatRef a) {
 }
 
 void cholesky_solve(ConstMatRef factor, Eigen::Ref<Eigen::VectorXd> b) {
-  const int n = as_int(factor.rows()), lda = as_int(factor.outerStride()), nrhs = 1;
-  if (b.size() != factor.rows()) throw std::invalid_argument("sdp: cholesky_solve with mismatched sizes");
+  const int n = as_int(factor.rows()), lda = as_int(factor.outerStride()), inc = 1;
+  if (b.size() != factor.rows() || factor.cols() != factor.rows())
+    throw std::invalid_argument("sdp: cholesky_solve with mismatched sizes");
   if (n == 0) return;
-  const char uplo = 'L';
-  int info = 0;
-  dpotrs_(&uplo, &n, &nrhs, factor.data(), &lda, b.data(), &n, &info, 1);
-  if (info != 0) throw std::invalid_argument("sdp: dpotrs rejected its arguments");
+  // Two triangular solves (dtrsv) rather than dpotrs, which goes through the matrix kernel dtrsm
+  // even for one right-hand side: 20 µs instead of 45 µs for m = 229, 77 µs instead of 194 µs
+  // for m = 498 (OpenBLAS 0.3.21, one thread).
+  const char lower = 'L', no = 'N', transposed = 'T';
+  dtrsv_(&lower, &no, &no, &n, factor.data(), &lda, b.data(), &inc, 1, 1, 1);          // L y = b
+  dtrsv_(&lower, &transposed, &no, &n, factor.data(), &lda, b.data(), &inc, 1, 1, 1);  // Lᵀ x = y
+}
+
+void symmetric_multiply_upper(ConstMatRef a, const Eigen::VectorXd& x, Eigen::VectorXd& y) {
+  const int n = as_int(a.rows()), lda = as_int(a.outerStride()), inc = 1;
+  if (a.cols() != a.rows() || x.size() != a.rows()) throw std::invalid_argument("sdp: symmetric_multiply_upper with mismatched sizes");
+  y.resize(n);
+  if (n == 0) return;
+  const char upper = 'U';
+  const double one = 1.0, zero = 0.0;
+  dsymv_(&upper, &n, &one, a.data(), &lda, x.data(), &inc, &zero, y.data(), &inc, 1);
 }
 
 bool symmetric_eigen(ConstMatRef a, Eigen::VectorXd& values, Eigen::MatrixXd& vectors) {

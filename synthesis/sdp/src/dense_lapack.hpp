@@ -45,8 +45,11 @@ void congruence(ConstMatRef r, ConstMatRef x, MatRef out);
 // positive definite.
 bool cholesky(MatRef a);
 
-// Solves L Lᵀ x = b in place, with L from cholesky() (dpotrs).
+// Solves L Lᵀ x = b in place, with L from cholesky() (two dtrsv).
 void cholesky_solve(ConstMatRef factor, Eigen::Ref<Eigen::VectorXd> b);
+
+// y = A x for the symmetric A, of which only the upper triangle is read (dsymv).
+void symmetric_multiply_upper(ConstMatRef a, const Eigen::VectorXd& x, Eigen::VectorXd& y);
 
 // Eigenvalues (ascending) and orthonormal eigenvectors of the symmetric A, lower triangle read
 // (dsyevd: divide and conquer).  False when LAPACK reports failure.

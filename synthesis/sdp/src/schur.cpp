@@ -64,10 +64,12 @@ SchurSystem::SchurSystem(int m, bool sparse, const std::vector<std::pair<int, in
 SchurSystem::~SchurSystem() = default;
 
 void SchurSystem::clear() {
-  if (sparse_)
+  if (sparse_) {
     std::fill(values_.begin(), values_.end(), 0.0);
-  else
+  } else {
     dense_.setZero();
+    factor_diagonal_in_place_ = false;
+  }
 }
 
 int SchurSystem::position(int i, int j) const {
@@ -80,30 +82,41 @@ int SchurSystem::position(int i, int j) const {
 
 bool SchurSystem::factor() {
   regularization_ = 0.0;
+  use_diagonal(false);  // M's own diagonal (after clear() and the assembly it is there already)
   if (m_ == 0) return true;
+  const bool in_place = !sparse_ && m_ >= kLapackSchurOrder;
   // Symmetric diagonal equilibration: factor D^{-1/2} M D^{-1/2}, whose unit diagonal removes
   // the ill-conditioning that comes only from the scale of the rows (large near the optimum).
   Eigen::VectorXd diag(m_);
-  if (!sparse_) {
+  if (in_place) {
+    diag = dense_.diagonal();
+  } else if (!sparse_) {
     dense_.triangularView<Eigen::StrictlyLower>() = dense_.transpose().triangularView<Eigen::StrictlyLower>();
     diag = dense_.diagonal();
   } else {
     for (int j = 0; j < m_; ++j) diag[j] = values_[static_cast<std::size_t>(colptr_[j + 1] - 1)];
   }
   if (!diag.allFinite()) return false;
+  const Eigen::VectorXd m_diagonal = in_place ? diag : Eigen::VectorXd();
   const double largest = diag.cwiseAbs().maxCoeff();
   for (int i = 0; i < m_; ++i) diag[i] = diag[i] > 1e-300 * std::max(largest, 1e-300) ? diag[i] : std::max(largest, 1.0);
   equilibration_ = diag.cwiseSqrt().cwiseInverse();
-  // The dense path forms the equilibrated matrix afresh for each δ, straight into the factor's
-  // storage: a copy kept across the tries would be a third m×m matrix (2 MB for theta2's m = 498).
   const auto d = equilibration_.asDiagonal();
   // Try unregularized first, then δ = 1e-15, 1e-13, ... (relative to the unit diagonal).
   for (double delta = 0.0; delta <= 1e-3; delta = (delta == 0.0 ? 1e-15 : delta * 100.0)) {
     regularization_ = delta;
-    if (!sparse_ && m_ >= kLapackSchurOrder) {
-      factor_.noalias() = d * dense_ * d;
-      factor_.diagonal().array() += delta;
-      if (cholesky(factor_)) return true;
+    if (in_place) {
+      // The equilibrated lower triangle, formed from M's upper one for each δ (dpotrf
+      // overwrites the lower triangle and the diagonal, never the strict upper triangle).
+      const Eigen::VectorXd& e = equilibration_;
+      for (int j = 0; j < m_; ++j) {
+        dense_(j, j) = e[j] * m_diagonal[j] * e[j] + delta;
+        for (int i = j + 1; i < m_; ++i) dense_(i, j) = e[i] * dense_(j, i) * e[j];
+      }
+      const bool ok = cholesky(dense_);
+      other_diagonal_ = m_diagonal;
+      factor_diagonal_in_place_ = true;
+      if (ok) return true;
     } else if (!sparse_) {
       llt_.compute(d * dense_ * d + delta * Eigen::MatrixXd::Identity(m_, m_));
       if (llt_.info() == Eigen::Success) return true;
@@ -121,7 +134,15 @@ bool SchurSystem::factor() {
         return true;
     }
   }
+  use_diagonal(false);  // M whole again (a failed dpotrf left its diagonal there)
   return false;
+}
+
+void SchurSystem::use_diagonal(bool of_factor) const {
+  if (factor_diagonal_in_place_ == of_factor || other_diagonal_.size() != m_) return;
+  auto diagonal = const_cast<Eigen::MatrixXd&>(dense_).diagonal();
+  diagonal.swap(other_diagonal_);
+  factor_diagonal_in_place_ = of_factor;
 }
 
 // A simplicial LDLᵀ factorization (CHOLMOD's choice for very sparse factors) accepts negative
@@ -138,7 +159,12 @@ bool SchurSystem::positive_pivots() const {
 
 void SchurSystem::multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
   if (!sparse_) {
-    y.noalias() = dense_.selfadjointView<Eigen::Upper>() * x;
+    if (m_ >= kLapackSchurOrder) {  // as the factor: on the BLAS
+      use_diagonal(false);
+      symmetric_multiply_upper(dense_, x, y);
+    } else {
+      y.noalias() = dense_.selfadjointView<Eigen::Upper>() * x;
+    }
     return;
   }
   y.setZero(m_);
@@ -154,8 +180,12 @@ void SchurSystem::multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
 void SchurSystem::solve_once(Eigen::VectorXd& b) const {
   b = b.cwiseProduct(equilibration_);
   if (!sparse_) {
-    if (m_ >= kLapackSchurOrder) cholesky_solve(factor_, b);
-    else llt_.solveInPlace(b);
+    if (m_ >= kLapackSchurOrder) {
+      use_diagonal(true);
+      cholesky_solve(dense_, b);
+    } else {
+      llt_.solveInPlace(b);
+    }
     b = b.cwiseProduct(equilibration_);
     return;
   }

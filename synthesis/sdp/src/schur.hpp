@@ -35,9 +35,10 @@ class SchurSystem {
   double regularization() const { return regularization_; }
   // Solves M x = b with iterative refinement (in place).
   void solve(Eigen::VectorXd& b) const;
+  // y = M x with the assembled, unregularized M (what the refinement measures residuals with).
+  void multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const;
 
  private:
-  void multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const;  // y = M x (unregularized)
   void solve_once(Eigen::VectorXd& b) const;
   bool positive_pivots() const;
 
@@ -47,7 +48,13 @@ class SchurSystem {
   Eigen::MatrixXd dense_;
   Eigen::VectorXd equilibration_;  // D^{-1/2}
   Eigen::LLT<Eigen::MatrixXd> llt_;  // dense, below kLapackSchurOrder
-  Eigen::MatrixXd factor_;  // dense from kLapackSchurOrder on: L in the lower triangle (LAPACK)
+  // Dense from kLapackSchurOrder on (LAPACK), in dense_ itself: M in the strict upper triangle,
+  // the factor L in the strict lower one, and the two share the diagonal, which holds M's or
+  // L's (the other is kept in other_diagonal_); multiply() and solve_once() swap in the one they
+  // read.  One m×m matrix instead of two (theta2, m = 498: 2 MB; m = 4000: 128 MB).
+  void use_diagonal(bool of_factor) const;
+  mutable Eigen::VectorXd other_diagonal_;
+  mutable bool factor_diagonal_in_place_ = false;
   // sparse: upper-triangular CSC
   std::vector<int> colptr_, rowind_;
   std::vector<double> values_;
