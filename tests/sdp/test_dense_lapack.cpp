@@ -121,7 +121,17 @@ TEST(DenseLapack, SymmetricEigenDecomposes) {
     EXPECT_LE((vectors.transpose() * vectors - MatrixXd::Identity(n, n)).lpNorm<Eigen::Infinity>(), 1e-12 * order);
     const VectorXd eigen_values = Eigen::SelfAdjointEigenSolver<MatrixXd>(a, Eigen::EigenvaluesOnly).eigenvalues();
     EXPECT_LE((values - eigen_values).lpNorm<Eigen::Infinity>(), 1e-12 * order * scale);
+    // The eigenvalues alone (the DIMACS errors' λmin), from the lower triangle only.
+    MatrixXd lower_only = a;
+    lower_only.triangularView<Eigen::StrictlyUpper>().setConstant(3.0);
+    VectorXd alone;
+    ASSERT_TRUE(symmetric_eigenvalues(lower_only, alone)) << n;
+    ASSERT_EQ(alone.size(), n);
+    EXPECT_LE((alone - eigen_values).lpNorm<Eigen::Infinity>(), 1e-12 * order * scale) << n;
   }
+  VectorXd none;
+  EXPECT_TRUE(symmetric_eigenvalues(MatrixXd(0, 0), none));
+  EXPECT_EQ(none.size(), 0);
 }
 
 // The dense Schur complement's factorization from kLapackSchurOrder rows on: the factor in the

@@ -150,24 +150,40 @@ void symmetric_multiply_upper(ConstMatRef a, const Eigen::VectorXd& x, Eigen::Ve
   dsymv_(&upper, &n, &one, a.data(), &lda, x.data(), &inc, &zero, y.data(), &inc, 1);
 }
 
-bool symmetric_eigen(ConstMatRef a, Eigen::VectorXd& values, Eigen::MatrixXd& vectors) {
+namespace {
+
+// dsyevd on the lower triangle of A: eigenvalues, and the eigenvectors into `matrix` (which starts
+// as a copy of A) when JOBZ = 'V'; with 'N' the tridiagonal's eigenvalues only, a fraction of the
+// cost.
+bool syevd(char jobz, ConstMatRef a, Eigen::VectorXd& values, Eigen::MatrixXd& matrix) {
   const int n = as_int(a.rows());
-  vectors = a;
+  matrix = a;
   values.resize(n);
   if (n == 0) return true;
-  const char jobz = 'V', uplo = 'L';
+  const char uplo = 'L';
   int info = 0, lwork = -1, liwork = -1, iwork_size = 0;
   double work_size = 0;
-  dsyevd_(&jobz, &uplo, &n, vectors.data(), &n, values.data(), &work_size, &lwork, &iwork_size, &liwork, &info, 1,
+  dsyevd_(&jobz, &uplo, &n, matrix.data(), &n, values.data(), &work_size, &lwork, &iwork_size, &liwork, &info, 1,
           1);
   if (info != 0 || !(work_size >= 1) || work_size > double(Eigen::Index{1} << 30)) return false;
   lwork = static_cast<int>(work_size) + 1;
   liwork = iwork_size;
   std::vector<double> work(static_cast<std::size_t>(lwork));
   std::vector<int> iwork(static_cast<std::size_t>(liwork));
-  dsyevd_(&jobz, &uplo, &n, vectors.data(), &n, values.data(), work.data(), &lwork, iwork.data(), &liwork, &info,
+  dsyevd_(&jobz, &uplo, &n, matrix.data(), &n, values.data(), work.data(), &lwork, iwork.data(), &liwork, &info,
           1, 1);
   return info == 0;
+}
+
+}  // namespace
+
+bool symmetric_eigen(ConstMatRef a, Eigen::VectorXd& values, Eigen::MatrixXd& vectors) {
+  return syevd('V', a, values, vectors);
+}
+
+bool symmetric_eigenvalues(ConstMatRef a, Eigen::VectorXd& values) {
+  Eigen::MatrixXd scratch;
+  return syevd('N', a, values, scratch);
 }
 
 }  // namespace trailercert::sdp::detail

@@ -55,4 +55,7 @@ void symmetric_multiply_upper(ConstMatRef a, const Eigen::VectorXd& x, Eigen::Ve
 // (dsyevd: divide and conquer).  False when LAPACK reports failure.
 bool symmetric_eigen(ConstMatRef a, Eigen::VectorXd& values, Eigen::MatrixXd& vectors);
 
+// The eigenvalues (ascending) alone, likewise (dsyevd without vectors).
+bool symmetric_eigenvalues(ConstMatRef a, Eigen::VectorXd& values);
+
 }  // namespace trailercert::sdp::detail

@@ -120,7 +120,11 @@ std::array<double, 6> dimacs_errors_of_valid(const Problem& problem, const Vec& 
     rd2 += rd[k].squaredNorm();
     yz += (Y[k].array() * Z[k].array()).sum();
     auto lmin = [](const Mat& M) {
-      Eigen::SelfAdjointEigenSolver<Mat> es(0.5 * (M + M.transpose()), Eigen::EigenvaluesOnly);
+      const Mat symmetric = 0.5 * (M + M.transpose());
+      // Large blocks by LAPACK: Eigen's tridiagonalization of a 500×500 block took 4 % of the solve.
+      if (Vec values; symmetric.rows() >= detail::kLapackOrder && detail::symmetric_eigenvalues(symmetric, values))
+        return values[0];
+      Eigen::SelfAdjointEigenSolver<Mat> es(symmetric, Eigen::EigenvaluesOnly);
       return es.eigenvalues()[0];
     };
     ymin = std::min(ymin, lmin(Y[k]));
