@@ -30,7 +30,7 @@ struct SchurSystem::Cholmod {
 };
 
 SchurSystem::SchurSystem(int m, bool sparse, const std::vector<std::pair<int, int>>& pattern)
-    : m_(m), sparse_(sparse && m > 0) {
+    : m_(m), sparse_(sparse && m > 0), shared_storage_(!sparse_ && m >= kLapackSchurOrder) {
   if (!sparse_) {
     dense_ = Eigen::MatrixXd::Zero(m, m);
     return;
@@ -84,11 +84,10 @@ bool SchurSystem::factor() {
   regularization_ = 0.0;
   use_diagonal(false);  // M's own diagonal (after clear() and the assembly it is there already)
   if (m_ == 0) return true;
-  const bool in_place = !sparse_ && m_ >= kLapackSchurOrder;
   // Symmetric diagonal equilibration: factor D^{-1/2} M D^{-1/2}, whose unit diagonal removes
   // the ill-conditioning that comes only from the scale of the rows (large near the optimum).
   Eigen::VectorXd diag(m_);
-  if (in_place) {
+  if (shared_storage_) {
     diag = dense_.diagonal();
   } else if (!sparse_) {
     dense_.triangularView<Eigen::StrictlyLower>() = dense_.transpose().triangularView<Eigen::StrictlyLower>();
@@ -97,7 +96,10 @@ bool SchurSystem::factor() {
     for (int j = 0; j < m_; ++j) diag[j] = values_[static_cast<std::size_t>(colptr_[j + 1] - 1)];
   }
   if (!diag.allFinite()) return false;
-  const Eigen::VectorXd m_diagonal = in_place ? diag : Eigen::VectorXd();
+  if (shared_storage_) {  // M's diagonal aside: each try below writes the factor's over it
+    other_diagonal_ = dense_.diagonal();
+    factor_diagonal_in_place_ = true;
+  }
   const double largest = diag.cwiseAbs().maxCoeff();
   for (int i = 0; i < m_; ++i) diag[i] = diag[i] > 1e-300 * std::max(largest, 1e-300) ? diag[i] : std::max(largest, 1.0);
   equilibration_ = diag.cwiseSqrt().cwiseInverse();
@@ -105,18 +107,15 @@ bool SchurSystem::factor() {
   // Try unregularized first, then δ = 1e-15, 1e-13, ... (relative to the unit diagonal).
   for (double delta = 0.0; delta <= 1e-3; delta = (delta == 0.0 ? 1e-15 : delta * 100.0)) {
     regularization_ = delta;
-    if (in_place) {
+    if (shared_storage_) {
       // The equilibrated lower triangle, formed from M's upper one for each δ (dpotrf
       // overwrites the lower triangle and the diagonal, never the strict upper triangle).
       const Eigen::VectorXd& e = equilibration_;
       for (int j = 0; j < m_; ++j) {
-        dense_(j, j) = e[j] * m_diagonal[j] * e[j] + delta;
+        dense_(j, j) = e[j] * other_diagonal_[j] * e[j] + delta;
         for (int i = j + 1; i < m_; ++i) dense_(i, j) = e[i] * dense_(j, i) * e[j];
       }
-      const bool ok = cholesky(dense_);
-      other_diagonal_ = m_diagonal;
-      factor_diagonal_in_place_ = true;
-      if (ok) return true;
+      if (cholesky(dense_)) return true;
     } else if (!sparse_) {
       llt_.compute(d * dense_ * d + delta * Eigen::MatrixXd::Identity(m_, m_));
       if (llt_.info() == Eigen::Success) return true;
@@ -134,13 +133,12 @@ bool SchurSystem::factor() {
         return true;
     }
   }
-  use_diagonal(false);  // M whole again (a failed dpotrf left its diagonal there)
-  return false;
+  return false;  // (with shared storage M's diagonal is in other_diagonal_, as after a success)
 }
 
 void SchurSystem::use_diagonal(bool of_factor) const {
   if (factor_diagonal_in_place_ == of_factor || other_diagonal_.size() != m_) return;
-  auto diagonal = const_cast<Eigen::MatrixXd&>(dense_).diagonal();
+  auto diagonal = dense_.diagonal();
   diagonal.swap(other_diagonal_);
   factor_diagonal_in_place_ = of_factor;
 }
@@ -159,7 +157,7 @@ bool SchurSystem::positive_pivots() const {
 
 void SchurSystem::multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
   if (!sparse_) {
-    if (m_ >= kLapackSchurOrder) {  // as the factor: on the BLAS
+    if (shared_storage_) {  // on the BLAS as the factor: dsymv 7.8 µs against Eigen's 20 µs (m = 229)
       use_diagonal(false);
       symmetric_multiply_upper(dense_, x, y);
     } else {
@@ -180,7 +178,7 @@ void SchurSystem::multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
 void SchurSystem::solve_once(Eigen::VectorXd& b) const {
   b = b.cwiseProduct(equilibration_);
   if (!sparse_) {
-    if (m_ >= kLapackSchurOrder) {
+    if (shared_storage_) {
       use_diagonal(true);
       cholesky_solve(dense_, b);
     } else {

@@ -1,7 +1,8 @@
 // Internal: the Schur complement system M dx = r of the interior-point method, factored densely
-// (Eigen's LLT below kLapackSchurOrder rows, LAPACK's dpotrf from there on) or sparsely (CHOLMOD),
-// with diagonal regularization when it is not numerically positive definite and iterative
-// refinement against the unregularized matrix.
+// (Eigen's LLT below kLapackSchurOrder rows; from there on LAPACK's dpotrf, solved by dtrsv and
+// multiplied by dsymv, in M's own storage) or sparsely (CHOLMOD), with diagonal regularization
+// when it is not numerically positive definite and iterative refinement against the
+// unregularized matrix.  Not thread-safe: solve() and multiply() swap the shared diagonal.
 #pragma once
 
 #include <memory>
@@ -23,8 +24,9 @@ class SchurSystem {
   bool sparse() const { return sparse_; }
   int size() const { return m_; }
 
-  // Entry storage: dense() for the dense path (upper triangle used); for the sparse path the
-  // position of (i ≤ j) in values().
+  // Entry storage: dense() for the dense path (upper triangle used), written only between clear()
+  // and factor(), which from kLapackSchurOrder rows on puts the factor into the same matrix; for
+  // the sparse path the position of (i ≤ j) in values().
   void clear();
   Eigen::MatrixXd& dense() { return dense_; }
   double* values() { return values_.data(); }
@@ -45,10 +47,11 @@ class SchurSystem {
   int m_;
   bool sparse_;
   double regularization_ = 0.0;
-  Eigen::MatrixXd dense_;
+  bool shared_storage_;  // dense, from kLapackSchurOrder rows on: M and its factor in dense_
+  mutable Eigen::MatrixXd dense_;  // mutable: solve() and multiply() swap in the diagonal they read
   Eigen::VectorXd equilibration_;  // D^{-1/2}
   Eigen::LLT<Eigen::MatrixXd> llt_;  // dense, below kLapackSchurOrder
-  // Dense from kLapackSchurOrder on (LAPACK), in dense_ itself: M in the strict upper triangle,
+  // With shared storage (LAPACK), in dense_ itself: M in the strict upper triangle,
   // the factor L in the strict lower one, and the two share the diagonal, which holds M's or
   // L's (the other is kept in other_diagonal_); multiply() and solve_once() swap in the one they
   // read.  One m×m matrix instead of two (theta2, m = 498: 2 MB; m = 4000: 128 MB).

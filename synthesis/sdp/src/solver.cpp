@@ -121,7 +121,8 @@ std::array<double, 6> dimacs_errors_of_valid(const Problem& problem, const Vec& 
     yz += (Y[k].array() * Z[k].array()).sum();
     auto lmin = [](const Mat& M) {
       const Mat symmetric = 0.5 * (M + M.transpose());
-      // Large blocks by LAPACK: Eigen's tridiagonalization of a 500×500 block took 4 % of the solve.
+      // Large blocks by LAPACK: Eigen's tridiagonalization of Y and Z was 4 % of the samples
+      // (perf) of a solve with one 500×500 block, a max-cut problem.
       if (Vec values; symmetric.rows() >= detail::kLapackOrder && detail::symmetric_eigenvalues(symmetric, values))
         return values[0];
       Eigen::SelfAdjointEigenSolver<Mat> es(symmetric, Eigen::EigenvaluesOnly);
