@@ -9,8 +9,6 @@ trailercert_add_test(test_check
   SOURCES test_check.cpp
   LIBS trailercert::check nlohmann_json::nlohmann_json
   LABELS "fast;sanitize")
-target_compile_definitions(test_check PRIVATE
-  TRAILERCERT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/certificates/examples")
 
 # Mutations of the default certificate (1,024 vertices): each checks the whole certificate, 2-3 s
 # under ASan at -O0 (130-160 CPU-seconds for all), so they are not labelled sanitize; the
@@ -19,8 +17,9 @@ trailercert_add_test(test_check_mutations
   SOURCES test_check_mutations.cpp
   LIBS trailercert::check nlohmann_json::nlohmann_json
   LABELS "fast")
-target_compile_definitions(test_check_mutations PRIVATE
-  TRAILERCERT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/certificates/examples")
+foreach(test IN ITEMS test_check test_check_mutations)  # check_test_support.hpp reads the examples
+  target_compile_definitions(${test} PRIVATE TRAILERCERT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/certificates/examples")
+endforeach()
 
 # The checker is independent: its standalone binary links nothing of synthesis or verify, no
 # NLopt, no Ipopt, no CHOLMOD (shared libraries by ldd, our static ones by their symbols).

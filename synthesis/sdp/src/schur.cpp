@@ -87,17 +87,17 @@ bool SchurSystem::factor() {
   // Symmetric diagonal equilibration: factor D^{-1/2} M D^{-1/2}, whose unit diagonal removes
   // the ill-conditioning that comes only from the scale of the rows (large near the optimum).
   Eigen::VectorXd diag(m_);
-  if (shared_storage_) {
-    diag = dense_.diagonal();
-  } else if (!sparse_) {
-    dense_.triangularView<Eigen::StrictlyLower>() = dense_.transpose().triangularView<Eigen::StrictlyLower>();
+  if (!sparse_) {
+    // Eigen's LLT reads M whole; with shared storage the lower triangle is the factor's.
+    if (!shared_storage_)
+      dense_.triangularView<Eigen::StrictlyLower>() = dense_.transpose().triangularView<Eigen::StrictlyLower>();
     diag = dense_.diagonal();
   } else {
     for (int j = 0; j < m_; ++j) diag[j] = values_[static_cast<std::size_t>(colptr_[j + 1] - 1)];
   }
   if (!diag.allFinite()) return false;
   if (shared_storage_) {  // M's diagonal aside: each try below writes the factor's over it
-    other_diagonal_ = dense_.diagonal();
+    other_diagonal_ = diag;
     factor_diagonal_in_place_ = true;
   }
   const double largest = diag.cwiseAbs().maxCoeff();
