@@ -234,6 +234,10 @@ TEST(Cli, SdpSolveMalformedFileExitsTwoWithLine) {
     EXPECT_EQ(tol.code, 2);
     EXPECT_NE(tol.err.find("--tol"), std::string::npos) << tol.err;
     EXPECT_EQ(run(good.string() + " --max-iter 0", solve).code, 2);
+    CliRun hkm = run(good.string() + " --hkm-order -1", solve);
+    EXPECT_EQ(hkm.code, 2);
+    EXPECT_NE(hkm.err.find("--hkm-order = -1"), std::string::npos) << hkm.err;
+    EXPECT_EQ(run(good.string() + " --hkm-order 1", solve).code, 0);  // HKM on the 1×1 block
   }
 }
 

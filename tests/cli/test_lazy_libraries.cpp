@@ -44,6 +44,7 @@ void ztrsm_(const char*, const char*, const char*, const char*, const int*, cons
             const int*, cd*, const int*);
 void ztrsv_(const char*, const char*, const char*, const int*, const cd*, const int*, cd*, const int*);
 void dpotrf_(const char*, const int*, double*, const int*, int*);
+void dpotri_(const char*, const int*, double*, const int*, int*);
 void zpotrf_(const char*, const int*, cd*, const int*, int*);
 void dsyevd_(const char*, const char*, const int*, double*, const int*, double*, double*, const int*, int*,
              const int*, int*);
@@ -231,6 +232,13 @@ TEST(LazyLibraries, LapackForwardsEveryArgument) {
   ASSERT_EQ(info, 0);
   const MatrixXd l = spd.topRows(n).triangularView<Eigen::Lower>();
   EXPECT_LE((l * l.transpose() - original).cwiseAbs().maxCoeff(), 1e-12);
+  // The inverse from the factor, in the lower triangle (leading dimension 8 > n).
+  MatrixXd inverse = spd;
+  dpotri_("L", &n, inverse.data(), &ld, &info);
+  ASSERT_EQ(info, 0);
+  MatrixXd lower = inverse.topRows(n).triangularView<Eigen::Lower>();
+  lower.triangularView<Eigen::StrictlyUpper>() = lower.transpose();
+  EXPECT_LE((lower * original - MatrixXd::Identity(n, n)).cwiseAbs().maxCoeff(), 1e-10);
 
   // Workspace query, then the eigendecomposition.
   MatrixXd vectors = MatrixXd::Zero(ld, n);

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -158,6 +159,44 @@ TEST(BlockTerms, EverySchurRouteAndTheSvecFormMatchTheDefinition) {
       for (std::size_t t = 0; t < planned.block.terms.size(); ++t)
         planned.dense[t] = r.dense[static_cast<std::size_t>(planned.block.terms[t].var)];
       expect_schur_entries(planned, w, "planned");
+    }
+  }
+}
+
+// The HKM direction's Schur entries ⟨Fₐ, Z⁻¹ F_c Y⟩ = tr(Fₐ Z⁻¹ F_c Y) by each route and by the
+// automatic choice, against the dense definition, for Z⁻¹ and Y of unrelated eigenvectors (the
+// NT routes' W appears twice; here the two sides differ, so a swapped factor shows).
+TEST(BlockTerms, EveryHkmSchurRouteMatchesTheDefinition) {
+  std::mt19937 rng(20261221);
+  for (int n : {1, 2, 5, 9, 13, 65}) {  // 65: the full route's product by BLAS
+    const int count = n >= 64 ? 5 : 13;
+    for (double spread : {0.0, 3.0}) {
+      RandomBlock r = random_block(rng, n, count);
+      const Mat zinv = random_scaling(rng, n, spread), y = random_scaling(rng, n, spread);
+      const std::size_t nt = r.block.terms.size();
+      const double scale = zinv.norm() * y.norm();
+      for (int route = -1; route < 3; ++route) {
+        SCOPED_TRACE(::testing::Message() << "n = " << n << ", spread " << spread << ", route " << route);
+        std::optional<Term::Route> forced;
+        if (route >= 0) forced = static_cast<Term::Route>(route);
+        std::vector<int> seen(nt * nt, 0);
+        Mat work, product;
+        Vec row;
+        assemble_hkm(
+            r.block, zinv, y, work, product, row,
+            [&](std::size_t a, std::size_t c, double v) {
+              ASSERT_LE(a, c);
+              ASSERT_LT(c, nt);
+              ++seen[a * nt + c];
+              const Mat& fa = r.dense[a];
+              const Mat& fc = r.dense[c];
+              const double expected = (fa * zinv * fc * y).trace();
+              ASSERT_NEAR(v, expected, 1e-13 * fa.norm() * fc.norm() * scale) << "entry (" << a << ", " << c << ")";
+            },
+            forced);
+        for (std::size_t a = 0; a < nt; ++a)
+          for (std::size_t c = 0; c < nt; ++c) ASSERT_EQ(seen[a * nt + c], a <= c ? 1 : 0);
+      }
     }
   }
 }

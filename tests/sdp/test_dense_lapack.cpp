@@ -164,6 +164,39 @@ TEST(DenseLapack, CholeskyFactorsSolvesAndRejectsIndefiniteMatrices) {
   EXPECT_THROW(cholesky(wrong), std::invalid_argument);
 }
 
+// The triangular kernels of the HKM direction: L⁻¹B, B L and (L Lᵀ)⁻¹, reading L's lower
+// triangle only, against Eigen, through maps with a leading dimension larger than the rows.
+TEST(DenseLapack, TriangularSolveProductAndInverseReadTheLowerTriangle) {
+  std::mt19937 rng(17);
+  for (Eigen::Index n : {0, 1, 9, 70}) {
+    const MatrixXd g = random_matrix(rng, n, n);
+    const MatrixXd a = g * g.transpose() + MatrixXd::Identity(n, n);
+    MatrixXd factor = a.llt().matrixL();
+    const MatrixXd l = factor;
+    factor.triangularView<Eigen::StrictlyUpper>().setConstant(42.0);  // must not be read
+    const double order = 1 + static_cast<double>(n);
+    MatrixXd storage = random_matrix(rng, n + 3, 5);
+    Eigen::Map<MatrixXd, 0, Eigen::OuterStride<>> b(storage.data(), n, 5, Eigen::OuterStride<>(n + 3));
+    const MatrixXd b0 = b;
+    lower_solve(factor, b);
+    EXPECT_LE((l * b - b0).lpNorm<Eigen::Infinity>(), 1e-12 * order * (1 + b0.lpNorm<Eigen::Infinity>())) << n;
+    MatrixXd c = random_matrix(rng, 4, n);
+    const MatrixXd expected = c * l;
+    times_lower(c, factor);
+    EXPECT_LE((c - expected).lpNorm<Eigen::Infinity>(), 1e-13 * order * (1 + expected.lpNorm<Eigen::Infinity>())) << n;
+    MatrixXd inverse(n, n);
+    ASSERT_TRUE(cholesky_inverse(factor, inverse)) << n;
+    EXPECT_EQ(inverse, inverse.transpose()) << n;
+    EXPECT_LE((inverse * a - MatrixXd::Identity(n, n)).lpNorm<Eigen::Infinity>(), 1e-11 * order) << n;
+  }
+  MatrixXd singular = MatrixXd::Identity(3, 3), out(3, 3);
+  singular(1, 1) = 0.0;
+  EXPECT_FALSE(cholesky_inverse(singular, out));
+  MatrixXd wrong(3, 4);
+  EXPECT_THROW(lower_solve(MatrixXd::Identity(4, 4), wrong), std::invalid_argument);
+  EXPECT_THROW(times_lower(wrong, MatrixXd::Identity(3, 3)), std::invalid_argument);
+}
+
 // y = A x from A's upper triangle alone (the lower one holds the Schur complement's factor).
 TEST(DenseLapack, SymmetricMultiplyReadsTheUpperTriangle) {
   std::mt19937 rng(13);

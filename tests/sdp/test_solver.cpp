@@ -86,17 +86,37 @@ Planted planted(unsigned seed, const std::vector<int>& psd_sizes, int lp_size, i
   return out;
 }
 
-// Blocks of order 64 and above take the BLAS/LAPACK route (src/dense_lapack.hpp), 63 Eigen's
-// dynamic one: both in one problem, with the planted optimum to meet.
-TEST(SdpSolver, LargeBlocksOnBothRoutesReachThePlantedOptimum) {
-  Planted t = planted(13, {70, 63}, 3, 8);
-  Result r = solve(t.problem);
+// The planted optimum met: solved, the objective and the errors to 1e-7, the unique x (strict
+// complementarity), Y and Z in their cones.
+void expect_planted_optimum(const Planted& t, const Result& r) {
   ASSERT_EQ(r.info.status, Status::solved) << r.info.FullReport();
   EXPECT_NEAR(r.info.primal_objective, t.optimum, 1e-7 * (1 + std::fabs(t.optimum)));
   EXPECT_LE(worst(r.info), 1e-7);
   EXPECT_LE((r.solution.x - t.x).lpNorm<Eigen::Infinity>(), 1e-5 * (1 + t.x.lpNorm<Eigen::Infinity>()));
   EXPECT_GE(min_eigenvalue(r.solution.Y), -1e-12);
   EXPECT_GE(min_eigenvalue(r.solution.Z), -1e-12);
+}
+
+// Blocks of order 64 and above take the BLAS/LAPACK route (src/dense_lapack.hpp), 63 Eigen's
+// dynamic one: both in one problem, with the planted optimum to meet.
+TEST(SdpSolver, LargeBlocksOnBothRoutesReachThePlantedOptimum) {
+  Planted t = planted(13, {70, 63}, 3, 8);
+  expect_planted_optimum(t, solve(t.problem));
+}
+
+// The HKM direction (Settings::hkm_order; by default for blocks of order 64 and above, as in the
+// test above) on every kind of block: forced down to order 1, where it also meets the svec blocks
+// and the fixed-size kernels of the NT end game it hands over to; the planted optimum either way.
+TEST(SdpSolver, TheHkmDirectionReachesThePlantedOptimum) {
+  Planted t = planted(31, {70, 12, 5, 1}, 3, 10);
+  for (int order : {1, 9, 64, 0}) {
+    SCOPED_TRACE(::testing::Message() << "hkm_order = " << order);
+    Settings s;
+    s.hkm_order = order;
+    const Result r = solve(t.problem, s);
+    expect_planted_optimum(t, r);
+    EXPECT_LE(r.info.iterations, 30);
+  }
 }
 
 // Blocks of order 4–8 with dense Fᵢ take the svec form (F̃ᵀ(W ⊛ W)F̃ for their Schur entries,
@@ -180,11 +200,16 @@ Problem graph_partition(int n, unsigned seed) {
   return p;
 }
 
+// With HKM (forced below its default order) as well: n = 30 with HKM ends at 1.1e-7, the kind of
+// miss that made HKM hand over to NT in the end game and keeps it off small blocks by default.
 TEST(SdpSolver, ProblemsWithoutInteriorReachFullAccuracy) {
-  for (auto [n, seed] : {std::pair{30, 2u}, std::pair{50, 4u}}) {
-    SCOPED_TRACE(::testing::Message() << "n = " << n);
+  for (auto [n, seed, hkm] :
+       {std::tuple{30, 2u, 0}, std::tuple{50, 4u, 0}, std::tuple{50, 4u, 1}, std::tuple{80, 6u, 64}}) {
+    SCOPED_TRACE(::testing::Message() << "n = " << n << ", hkm_order = " << hkm);
     const Problem p = graph_partition(n, seed);
-    Result r = solve(p);
+    Settings s;
+    s.hkm_order = hkm;  // NT throughout, or HKM until the end game (64: the default, on n = 80)
+    Result r = solve(p, s);
     EXPECT_TRUE(r.info.status == Status::solved || r.info.status == Status::solved_inaccurate) << r.info.FullReport();
     EXPECT_LE(worst(r.info), 1e-7) << r.info.FullReport();
     EXPECT_NEAR(r.info.primal_objective, r.info.dual_objective, 1e-6 * (1 + std::fabs(r.info.primal_objective)));
@@ -296,11 +321,15 @@ TEST(SdpSolver, NoConstraintsFeasibleAndInfeasible) {
   p.entries.clear();
   p.add(0, 0, 0, 0, 1.0);  // Z = −diag(1, −1): not PSD, no x to fix it
   p.add(0, 0, 1, 1, -1.0);
-  r = solve(p);
-  ASSERT_EQ(r.info.status, Status::primal_infeasible) << r.info.FullReport();
-  const auto& Y = r.solution.primal_infeasibility_certificate;
-  EXPECT_GE(min_eigenvalue(Y), -1e-12);
-  EXPECT_NEAR(inner_products(p, Y)[0], 1.0, 1e-9);
+  for (int hkm : {0, 1}) {  // NT's direction and HKM's
+    Settings s;
+    s.hkm_order = hkm;
+    r = solve(p, s);
+    ASSERT_EQ(r.info.status, Status::primal_infeasible) << hkm << "\n" << r.info.FullReport();
+    const auto& Y = r.solution.primal_infeasibility_certificate;
+    EXPECT_GE(min_eigenvalue(Y), -1e-12);
+    EXPECT_NEAR(inner_products(p, Y)[0], 1.0, 1e-9);
+  }
 }
 
 TEST(SdpSolver, ZeroObjectiveIsAFeasibilityProblem) {
@@ -377,11 +406,15 @@ TEST(SdpSolver, FreeVariablesTakeEitherSign) {
 
   // Give x3 a cost: the primal is unbounded, with certificate x = (0, 0, −1/c3).
   p.c[2] = 2.0;
-  r = solve(p);
-  ASSERT_EQ(r.info.status, Status::dual_infeasible) << r.info.FullReport();
-  const VectorXd& d = r.solution.dual_infeasibility_certificate;
-  EXPECT_NEAR(p.c.dot(d), -1.0, 1e-9);
-  EXPECT_GE(min_eigenvalue(combine(p, [&](int i) { return i == 0 ? 0.0 : d[i - 1]; })), -1e-7);
+  for (int hkm : {0, 1}) {  // NT's direction and HKM's
+    Settings s;
+    s.hkm_order = hkm;
+    r = solve(p, s);
+    ASSERT_EQ(r.info.status, Status::dual_infeasible) << hkm << "\n" << r.info.FullReport();
+    const VectorXd& d = r.solution.dual_infeasibility_certificate;
+    EXPECT_NEAR(p.c.dot(d), -1.0, 1e-9);
+    EXPECT_GE(min_eigenvalue(combine(p, [&](int i) { return i == 0 ? 0.0 : d[i - 1]; })), -1e-7);
+  }
 }
 
 TEST(SdpSolver, LimitsEndWithTheirStatus) {
@@ -423,6 +456,10 @@ TEST(SdpSolver, SettingsAreValidated) {
   EXPECT_TRUE(s.IsValid(&why)) << why;
   s.short_step_fraction = s.step_fraction;  // a constant fraction
   EXPECT_TRUE(s.IsValid(&why)) << why;
+  s = {};
+  s.hkm_order = -1;
+  EXPECT_FALSE(s.IsValid(&why));
+  EXPECT_NE(why.find("hkm_order = -1"), std::string::npos);
   s = {};
   s.time_limit_seconds = -1;
   EXPECT_FALSE(s.IsValid(&why));

@@ -20,6 +20,7 @@ struct SdpSolveOptions {
   int max_iterations = sdp::Settings{}.max_iterations;
   double time_limit = 0.0;
   std::string linear_solver = "automatic";
+  int hkm_order = sdp::Settings{}.hkm_order;
   bool verbose = false;
 };
 
@@ -40,17 +41,21 @@ int run_sdp_solve(const SdpSolveOptions& o) {
   settings.max_iterations = o.max_iterations;
   settings.time_limit_seconds = o.time_limit;
   settings.verbosity = o.verbose ? 1 : 0;
+  settings.hkm_order = o.hkm_order;
   settings.linear_solver = o.linear_solver == "dense"    ? sdp::LinearSolver::dense
                            : o.linear_solver == "sparse" ? sdp::LinearSolver::sparse
                                                          : sdp::LinearSolver::automatic;
   std::string why;
   if (!settings.IsValid(&why)) {
-    const std::string option = why.rfind("tolerance", 0) == 0 ? "--tol"
+    // The option behind the settings field that IsValid names first.
+    const std::string option = why.rfind("tolerance", 0) == 0        ? "--tol"
                                : why.rfind("max_iterations", 0) == 0 ? "--max-iter"
+                               : why.rfind("hkm_order", 0) == 0      ? "--hkm-order"
                                                                      : "--time-limit";
-    const std::string value = option == "--tol"        ? std::to_string(o.tolerance)
-                              : option == "--max-iter" ? std::to_string(o.max_iterations)
-                                                       : std::to_string(o.time_limit);
+    const std::string value = option == "--tol"         ? std::to_string(o.tolerance)
+                              : option == "--max-iter"  ? std::to_string(o.max_iterations)
+                              : option == "--hkm-order" ? std::to_string(o.hkm_order)
+                                                        : std::to_string(o.time_limit);
     std::cerr << "error: <command line>: " << option << " = " << value << ": " << why << '\n';
     return kBadInput;
   }
@@ -99,6 +104,8 @@ void configure_sdp_solve(CLI::App& command, int& exit_code) {
   command.add_option("--time-limit", opts->time_limit, "seconds, 0 for none")->capture_default_str();
   command.add_option("--linear-solver", opts->linear_solver, "Schur complement factorization")
       ->check(CLI::IsMember({"automatic", "dense", "sparse"}))
+      ->capture_default_str();
+  command.add_option("--hkm-order", opts->hkm_order, "blocks of at least this order take the HKM direction (0: none)")
       ->capture_default_str();
   command.add_flag("--verbose", opts->verbose, "one line per iteration on stderr");
   command.footer("Exit codes: 0 solved, 1 primal or dual infeasible (certificate found), 2 bad input,\n"

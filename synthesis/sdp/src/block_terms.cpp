@@ -109,6 +109,27 @@ void schur_by_rows(const BlockTerms& b, const double* gt, double* out, Eigen::In
   }
 }
 
+// The pairs routes of NT and HKM: sums[c − a] += Σ over the upper entries e of Fₐ and f of F_c,
+// for every c ≥ a, of weightₑ · h_f · pair(k_f, l_f), where entry(e) gives (weightₑ, pair) for
+// Fₐ's entry e and pair, inlined into the innermost loop, reads the scaling matrices' columns of
+// that entry.  Entry by entry of Fₐ, so that those columns stay in the cache for every c.
+template <class Entry>
+void sum_over_pairs(const BlockTerms& b, std::size_t a, double* sums, Entry&& entry) {
+  const Term& ta = b.terms[a];
+  for (std::size_t e = 0; e < ta.value.size(); ++e) {
+    const auto [weight, pair] = entry(e);
+    for (std::size_t c = a; c < b.terms.size(); ++c) {
+      const Term& tc = b.terms[c];
+      const int* k = tc.row.data();
+      const int* l = tc.col.data();
+      const double* h = tc.half.data();
+      double inner = 0;
+      for (std::size_t f = 0, nf = tc.half.size(); f < nf; ++f) inner += h[f] * pair(k[f], l[f]);
+      sums[c - a] += weight * inner;
+    }
+  }
+}
+
 }  // namespace
 
 void BlockTerms::plan() {
@@ -341,25 +362,13 @@ Eigen::Map<const Vec> BlockSchur::route_row(std::size_t a) {
     // W is symmetric (scaling), so are Fₐ, Fc and W Fₐ W: every route reads upper triangles only.
     if (ta.route == Term::Route::pairs) {
       // ⟨Fₐ, W Fc W⟩ = Σ over entries (i, j) of Fₐ and (k, l) of Fc of
-      //   weightᵢⱼ · halfₖₗ · (Wᵢₖ Wₗⱼ + Wᵢₗ Wₖⱼ),
-      // entry by entry of Fₐ so that its two columns of W stay in the cache for every c.
-      auto sums = row_.head(later);
-      sums.setZero();
-      for (std::size_t e = 0; e < ta.value.size(); ++e) {
+      //   weightᵢⱼ · halfₖₗ · (Wᵢₖ Wₗⱼ + Wᵢₗ Wₖⱼ).
+      row_.head(later).setZero();
+      sum_over_pairs(b, a, row_.data(), [&](std::size_t e) {
         const double* wi = w.data() + n * ta.row[e];
         const double* wj = w.data() + n * ta.col[e];
-        const double wa = ta.weight(e);
-        for (std::size_t c = a; c < nt; ++c) {
-          const Term& tc = b.terms[c];
-          const int* k = tc.row.data();
-          const int* l = tc.col.data();
-          const double* h = tc.half.data();
-          double inner = 0;
-          for (std::size_t f = 0, nf = tc.half.size(); f < nf; ++f)
-            inner += h[f] * (wi[k[f]] * wj[l[f]] + wi[l[f]] * wj[k[f]]);
-          sums[static_cast<Eigen::Index>(c - a)] += wa * inner;
-        }
-      }
+        return std::pair{ta.weight(e), [wi, wj](int k, int l) { return wi[k] * wj[l] + wi[l] * wj[k]; }};
+      });
       return;
     }
     auto work = view<N>(*work_);  // Fₐ W
@@ -408,6 +417,66 @@ Eigen::Map<const Vec> BlockSchur::route_row(std::size_t a) {
     }
   });
   return result;
+}
+
+void hkm_schur_row(const BlockTerms& b, std::size_t a, double later_entries, const Mat& zinv, const Mat& y,
+                   Mat& work, Mat& product, Vec& row, std::optional<Term::Route> forced) {
+  const std::size_t nt = b.terms.size();
+  const Eigen::Index n = b.n;
+  const Term& ta = b.terms[a];
+  if (row.size() < static_cast<Eigen::Index>(nt)) row.resize(static_cast<Eigen::Index>(nt));  // once per solve
+  auto out = row.head(static_cast<Eigen::Index>(nt - a));
+  out.setZero();
+  const double order = static_cast<double>(n);
+  const double upper = static_cast<double>(ta.value.size());
+  const double pairs = 4 * upper * later_entries;
+  const double rows = 2 * order * upper + order * order + 2 * order * later_entries;
+  const double full = 2 * order * upper + order * order * order + 2 * later_entries;
+  const Term::Route route = forced ? *forced
+                            : (pairs <= rows && pairs <= full) ? Term::Route::pairs
+                            : (full < rows)                    ? Term::Route::full
+                                                               : Term::Route::rows;
+  if (route == Term::Route::pairs) {
+    // Over the upper entries (i, j) of Fₐ and (k, l) of F_c, values halved on the diagonal of
+    // both, tr(Fₐ Z⁻¹ F_c Y) = Σ hₐ h_c (Z⁻¹ⱼₖ Yₗᵢ + Z⁻¹ⱼₗ Yₖᵢ + Z⁻¹ᵢₖ Yₗⱼ + Z⁻¹ᵢₗ Yₖⱼ): the four
+    // orientations of the two entries (a diagonal entry's two coincide, hence the halves).
+    sum_over_pairs(b, a, out.data(), [&](std::size_t e) {
+      const double* zi = zinv.data() + n * ta.row[e];
+      const double* zj = zinv.data() + n * ta.col[e];
+      const double* yi = y.data() + n * ta.row[e];
+      const double* yj = y.data() + n * ta.col[e];
+      return std::pair{ta.half[e], [zi, zj, yi, yj](int k, int l) {
+                         return zj[k] * yi[l] + zj[l] * yi[k] + zi[k] * yj[l] + zi[l] * yj[k];
+                       }};
+    });
+    return;
+  }
+  // Z⁻¹ Fₐ by axpys of Z⁻¹'s columns.
+  work.setZero(n, n);
+  for (std::size_t e = 0; e < ta.value.size(); ++e) {
+    const int i = ta.row[e], j = ta.col[e];
+    work.col(j) += ta.value[e] * zinv.col(i);
+    if (i != j) work.col(i) += ta.value[e] * zinv.col(j);
+  }
+  if (route == Term::Route::full) {
+    product.resize(n, n);
+    if (n >= kLapackOrder) multiply(work, false, y, false, product);  // Z⁻¹ Fₐ Y
+    else product.noalias() = work * y;
+    for (std::size_t c = a; c < nt; ++c) out[static_cast<Eigen::Index>(c - a)] = dot_term(b.terms[c], product);
+    return;
+  }
+  // (Z⁻¹ Fₐ Y)ₖₗ = (Fₐ Z⁻¹)ᵀ.col(k) · Y.col(l), with Fₐ Z⁻¹ = (Z⁻¹ Fₐ)ᵀ held by columns.
+  product = work.transpose();
+  for (std::size_t c = a; c < nt; ++c) {
+    const Term& tc = b.terms[c];
+    double s = 0;
+    for (std::size_t f = 0; f < tc.value.size(); ++f) {
+      const int k = tc.row[f], l = tc.col[f];
+      const double kl = product.col(k).dot(y.col(l));
+      s += tc.value[f] * (k == l ? kl : kl + product.col(l).dot(y.col(k)));
+    }
+    out[static_cast<Eigen::Index>(c - a)] = s;
+  }
 }
 
 }  // namespace trailercert::sdp::detail

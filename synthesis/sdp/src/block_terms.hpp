@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -122,5 +123,30 @@ class BlockSchur {
                                                  // F̃ᵀ K F̃ (entry (a, c) at (c, a))
   Vec row_;  // the current row
 };
+
+// The HKM direction's share of the Schur complement of one block (Solver, Settings::hkm_order):
+//   M_ac += ⟨Fₐ, Z⁻¹ F_c Y⟩ = tr(Fₐ Z⁻¹ F_c Y),
+// symmetric in a and c since Z⁻¹ and Y are.  No scaling point, so no svec form and no symmetric
+// half-products: per term a, the cheapest of three routes by multiply–add count (hkm_schur_row):
+// pairs (four products per pair of upper entries of Fₐ and F_c), rows (Fₐ Z⁻¹ by axpys, then one
+// length-n dot per later entry and triangle), full (Z⁻¹ Fₐ Y densely, BLAS for large blocks,
+// read at the later terms' entries).  later_entries: the upper entries of terms a, …, last.
+// row: the result (c = a, …) in its first entries, sized once to the terms; work, product: n×n scratch.  forced: a route for every term (the
+// tests).
+void hkm_schur_row(const BlockTerms& b, std::size_t a, double later_entries, const Mat& zinv, const Mat& y,
+                   Mat& work, Mat& product, Vec& row, std::optional<Term::Route> forced = std::nullopt);
+
+// sink(a, c, ⟨F_a, Z⁻¹ F_c Y⟩) for every a ≤ c.
+template <class Sink>
+void assemble_hkm(const BlockTerms& b, const Mat& zinv, const Mat& y, Mat& work, Mat& product, Vec& row,
+                  Sink&& sink, std::optional<Term::Route> forced = std::nullopt) {
+  double later = 0;  // upper entries of the terms a, …, last
+  for (const Term& t : b.terms) later += static_cast<double>(t.value.size());
+  for (std::size_t a = 0; a < b.terms.size(); ++a) {
+    hkm_schur_row(b, a, later, zinv, y, work, product, row, forced);
+    for (std::size_t c = a; c < b.terms.size(); ++c) sink(a, c, row[static_cast<Eigen::Index>(c - a)]);
+    later -= static_cast<double>(b.terms[a].value.size());
+  }
+}
 
 }  // namespace trailercert::sdp::detail

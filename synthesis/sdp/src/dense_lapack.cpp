@@ -22,7 +22,11 @@ void dtrsv_(const char* uplo, const char* trans, const char* diag, const int* n,
             double* x, const int* incx, std::size_t uplo_len, std::size_t trans_len, std::size_t diag_len);
 void dsymv_(const char* uplo, const int* n, const double* alpha, const double* a, const int* lda, const double* x,
             const int* incx, const double* beta, double* y, const int* incy, std::size_t uplo_len);
+void dtrsm_(const char* side, const char* uplo, const char* transa, const char* diag, const int* m, const int* n,
+            const double* alpha, const double* a, const int* lda, double* b, const int* ldb, std::size_t side_len,
+            std::size_t uplo_len, std::size_t transa_len, std::size_t diag_len);
 void dpotrf_(const char* uplo, const int* n, double* a, const int* lda, int* info, std::size_t uplo_len);
+void dpotri_(const char* uplo, const int* n, double* a, const int* lda, int* info, std::size_t uplo_len);
 void dsyevd_(const char* jobz, const char* uplo, const int* n, double* a, const int* lda, double* w, double* work,
              const int* lwork, int* iwork, const int* liwork, int* info, std::size_t jobz_len,
              std::size_t uplo_len);
@@ -116,6 +120,38 @@ void symmetric_congruence(ConstMatRef r, ConstMatRef x, MatRef out, bool r_on_th
 void congruence_transposed(ConstMatRef r, ConstMatRef x, MatRef out) { symmetric_congruence(r, x, out, false); }
 
 void congruence(ConstMatRef r, ConstMatRef x, MatRef out) { symmetric_congruence(r, x, out, true); }
+
+void lower_solve(ConstMatRef l, MatRef b) {
+  const int m = as_int(b.rows()), n = as_int(b.cols());
+  if (l.rows() != b.rows() || l.cols() != b.rows()) throw std::invalid_argument("sdp: lower_solve with mismatched sizes");
+  if (m == 0 || n == 0) return;
+  const int lda = as_int(l.outerStride()), ldb = as_int(b.outerStride());
+  const double one = 1.0;
+  dtrsm_("L", "L", "N", "N", &m, &n, &one, l.data(), &lda, b.data(), &ldb, 1, 1, 1, 1);
+}
+
+void times_lower(MatRef b, ConstMatRef l) {
+  const int m = as_int(b.rows()), n = as_int(b.cols());
+  if (l.rows() != b.cols() || l.cols() != b.cols()) throw std::invalid_argument("sdp: times_lower with mismatched sizes");
+  if (m == 0 || n == 0) return;
+  const int lda = as_int(l.outerStride()), ldb = as_int(b.outerStride());
+  const double one = 1.0;
+  dtrmm_("R", "L", "N", "N", &m, &n, &one, l.data(), &lda, b.data(), &ldb, 1, 1, 1, 1);
+}
+
+bool cholesky_inverse(ConstMatRef l, MatRef out) {
+  const int n = as_int(l.rows());
+  if (l.cols() != l.rows() || out.rows() != l.rows() || out.cols() != l.rows())
+    throw std::invalid_argument("sdp: cholesky_inverse with mismatched sizes");
+  if (n == 0) return true;
+  out = l;
+  const int lda = as_int(out.outerStride());
+  int info = 0;
+  dpotri_("L", &n, out.data(), &lda, &info, 1);
+  if (info != 0) return false;
+  mirror_lower(out);
+  return true;
+}
 
 bool cholesky(MatRef a) {
   const int n = as_int(a.rows()), lda = as_int(a.outerStride());

@@ -51,6 +51,17 @@ void cholesky_solve(ConstMatRef factor, Eigen::Ref<Eigen::VectorXd> b);
 // y = A x for the symmetric A, of which only the upper triangle is read (dsymv).
 void symmetric_multiply_upper(ConstMatRef a, const Eigen::VectorXd& x, Eigen::VectorXd& y);
 
+// B ← L⁻¹ B for the lower triangular L, its strict upper triangle not read (dtrsm).
+void lower_solve(ConstMatRef l, MatRef b);
+
+// B ← B L for the lower triangular L, likewise (dtrmm).
+void times_lower(MatRef b, ConstMatRef l);
+
+// out = (L Lᵀ)⁻¹ from the Cholesky factor L (its strict upper triangle not read), both
+// triangles, exactly symmetric (dpotri: a third of the arithmetic of L⁻¹ by dtrsm and L⁻ᵀL⁻¹).
+// False when L is singular.
+bool cholesky_inverse(ConstMatRef l, MatRef out);
+
 // Eigenvalues (ascending) and orthonormal eigenvectors of the symmetric A, lower triangle read
 // (dsyevd: divide and conquer).  False when LAPACK reports failure.
 bool symmetric_eigen(ConstMatRef a, Eigen::VectorXd& values, Eigen::MatrixXd& vectors);

@@ -69,6 +69,7 @@ bool Settings::IsValid(std::string* reason) const {
     return fail("end_game_tolerance = " + num(end_game_tolerance) + " must be in [0, 1)");
   if (!(sparse_density_threshold >= 0 && sparse_density_threshold <= 1))
     return fail("sparse_density_threshold = " + num(sparse_density_threshold) + " must be in [0, 1]");
+  if (hkm_order < 0) return fail("hkm_order = " + std::to_string(hkm_order) + " must be >= 0 (0: none)");
   if (verbosity < 0) return fail("verbosity = " + std::to_string(verbosity) + " must be >= 0");
   return true;
 }
@@ -149,7 +150,30 @@ struct PsdBlock : BlockTerms {
   Mat saved_dY, saved_dZ;  // a direction kept while another is tried
   Mat sum_dY, sum_dZ;  // the end game's refined direction, summed (refine_in_end_game)
   Vec lambda;
+  // The HKM direction (Settings::hkm_order): Z⁻¹, and n×n scratch for 𝓛 (hkm_operator).  Such a
+  // block has no R, W and Λ; its "scaled" dZ̃, Rᵀrd R, RᵀQR are 𝓛(dZ), 𝓛(rd), 𝓛(Q), and G holds
+  // the right-hand side H of dY = H − 𝓛(dZ) in the original space.
+  bool hkm = false;
+  bool spread_unknown = false;  // no NT iterate before: Λ is not the previous one's (scaling)
+  Mat Zinv, hkm_work;
 };
+
+// 𝓛(X) = ½(Z⁻¹ X Y + Y X Z⁻¹), the HKM direction's counterpart of NT's W X W: the linearized
+// complementarity Y Z + dY Z + Y dZ = σμI − dYₐ dZₐ, multiplied by Z⁻¹ on the right and
+// symmetrized, is dY + 𝓛(dZ) = σμZ⁻¹ − Y − sym(dYₐ dZₐ Z⁻¹).  X symmetric; out (not X) exactly symmetric.
+void hkm_operator(PsdBlock& b, const Mat& x, Mat& out) {
+  b.hkm_work.resize(b.n, b.n);
+  out.resize(b.n, b.n);
+  if (b.n >= kLapackOrder) {
+    multiply(b.Zinv, false, x, false, b.hkm_work);
+    multiply(b.hkm_work, false, b.Y, false, out);
+  } else {
+    b.hkm_work.noalias() = b.Zinv * x;
+    out.noalias() = b.hkm_work * b.Y;
+  }
+  for (Eigen::Index j = 0; j < b.n; ++j)
+    for (Eigen::Index i = j + 1; i < b.n; ++i) out(i, j) = out(j, i) = 0.5 * (out(i, j) + out(j, i));
+}
 
 // The LP block: row l of every Fᵢ that touches it.
 struct LpBlock {
@@ -317,6 +341,7 @@ class Solver {
   std::unique_ptr<detail::SchurSystem> schur_;
   bool sparse_schur_ = false;  // for Info, once schur_ is released
   detail::BlockSchur block_schur_;  // the blocks' Schur entries, its scratch sized in setup
+  Vec hkm_row_;  // scratch of the HKM blocks' Schur entries (assemble_hkm)
 
   Vec x_, dx_, rp_, u_, q_, p_, rhs_, saved_dx_;
   double saved_dtau_ = 0, saved_dkappa_ = 0;
@@ -355,6 +380,7 @@ void Solver::setup() {
       block_index_[static_cast<std::size_t>(k)] = static_cast<int>(psd_.size());
       PsdBlock pb;
       pb.n = b.dim;
+      pb.hkm = settings_.hkm_order > 0 && b.dim >= settings_.hkm_order;
       psd_.push_back(std::move(pb));
     } else {
       lp_offset[static_cast<std::size_t>(k)] = lp_total;  // all LP blocks are merged into one
@@ -623,6 +649,28 @@ void Solver::residuals() {
 // Nesterov–Todd scaling: R with R⁻¹ Y R⁻ᵀ = Rᵀ Z R = Λ, W = R Rᵀ so that W Z W = Y.
 void Solver::scaling() {
   for (auto& b : psd_) {
+    // NT in the end game: its directions are formed in the scaled space, HKM's in the original
+    // one, whose rounding (about ε‖Z⁻¹‖‖Y‖‖dZ‖) reaches the small eigenvalues of iterates near
+    // the boundary (gpp100 ended at 1.3e-7 in 49 iterations with HKM to the end, at 2.5e-8 in
+    // 45 with this switch).  For good: an abandoned end game goes on with NT.  There is no
+    // previous Λ to choose the first NT scaling's eigensolver by (spread_unknown).
+    if (b.hkm && fixed_tau_) {
+      b.hkm = false;
+      b.spread_unknown = true;
+      b.Zinv.resize(0, 0), b.hkm_work.resize(0, 0);
+    }
+    if (b.hkm) {  // Z⁻¹ from Z's factor (exactly symmetric), and 𝓛(rd) for both directions
+      b.Zinv.resize(b.n, b.n);
+      if (b.n < kLapackOrder || !cholesky_inverse(b.Lz, b.Zinv)) {
+        Mat inverse = Mat::Identity(b.n, b.n);  // L⁻¹, then L⁻ᵀ L⁻¹
+        b.Lz.triangularView<Eigen::Lower>().solveInPlace(inverse);
+        b.Zinv.noalias() = inverse.transpose() * inverse;
+        for (Eigen::Index j = 0; j < b.n; ++j)
+          for (Eigen::Index i = j + 1; i < b.n; ++i) b.Zinv(i, j) = b.Zinv(j, i) = 0.5 * (b.Zinv(i, j) + b.Zinv(j, i));
+      }
+      hkm_operator(b, b.rd, b.rdt);
+      continue;
+    }
     b.R.resize(b.n, b.n);
     b.W.resize(b.n, b.n);
     with_size(b.n, [&](auto size) {
@@ -642,9 +690,12 @@ void Solver::scaling() {
         Eigen::JacobiSVD<M> svd(B, Eigen::ComputeFullV);
         b.lambda = svd.singularValues();
         V = svd.matrixV();
-      } else if (b.lambda.size() == b.n && b.lambda.minCoeff() > 1e-4 * b.lambda.maxCoeff()) {
+      } else if (b.spread_unknown || (b.lambda.size() == b.n && b.lambda.minCoeff() > 1e-4 * b.lambda.maxCoeff())) {
         // Far from the boundary the eigenvectors of BᵀB = Lᵧᵀ Z Lᵧ are V at a fraction of the
-        // SVD's cost; squaring loses the small λ only when they spread over many decades.
+        // SVD's cost; squaring loses the small λ only when they spread over many decades.  With
+        // no previous Λ (the first NT iteration after HKM) the λ found this way decide.
+        const bool check_spread = b.spread_unknown;
+        b.spread_unknown = false;
         bool ok = true;
         if (b.n >= detail::kLapackOrder) {
           M btb(b.n, b.n);
@@ -657,7 +708,7 @@ void Solver::scaling() {
           b.lambda = es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
           V = es.eigenvectors();
         }
-        if (!ok || !(b.lambda.minCoeff() > 0)) {
+        if (!ok || !(b.lambda.minCoeff() > (check_spread ? 1e-4 * b.lambda.maxCoeff() : 0.0))) {
           Eigen::BDCSVD<M> svd(B, Eigen::ComputeFullV);
           b.lambda = svd.singularValues();
           V = svd.matrixV();
@@ -688,16 +739,20 @@ void Solver::assemble_schur() {
   double* values = sparse ? schur_->values() : nullptr;
   Mat& dense = schur_->dense();
   for (auto& b : psd_) {
+    auto entries = [&](auto&& sink) {
+      if (b.hkm) assemble_hkm(b, b.Zinv, b.Y, b.work, b.G, hkm_row_, sink);
+      else block_schur_.assemble(b, b.W, b.work, b.G, sink);
+    };
     if (sparse || (!b.terms.empty() && !b.terms.front().positions.empty())) {
       double* out = sparse ? values : dense.data();
-      block_schur_.assemble(b, b.W, b.work, b.G, [&](std::size_t a, std::size_t c, double v) {
+      entries([&](std::size_t a, std::size_t c, double v) {
         const int p = b.terms[a].positions[c - a];
         if (p >= 0) out[p] += v;
         else u_[-1 - p] += v;
       });
       continue;
     }
-    block_schur_.assemble(b, b.W, b.work, b.G, [&](std::size_t a, std::size_t c, double v) {
+    entries([&](std::size_t a, std::size_t c, double v) {
       const int i = b.terms[a].var, j = b.terms[c].var;
       if (i == m_ || j == m_) u_[i == m_ ? j : i] += v;  // u[m] = g₀ when both are F₀
       else dense(std::min(i, j), std::max(i, j)) += v;
@@ -738,6 +793,19 @@ void Solver::prepare_tau_elimination() {
     b.add(b.work);  // F₀ − A*(v)
     b.set_coefs([&](const Term& t) { return t.var < m_ ? q_[t.var] : -1.0; });
     b.add(b.Qz);  // Q = A*(q) − F₀
+    if (b.hkm) {
+      // ⟨D, 𝓛(D)⟩ = tr(D Z⁻¹ D Y) = ‖L_z⁻¹ D Lᵧ‖²_F, a sum of squares as for NT's ‖Rᵀ D R‖².
+      if (b.n >= kLapackOrder) {
+        lower_solve(b.Lz, b.work);
+        times_lower(b.work, b.Ly);
+      } else {
+        b.Lz.triangularView<Eigen::Lower>().solveInPlace(b.work);
+        b.work = (b.work * b.Ly.triangularView<Eigen::Lower>()).eval();
+      }
+      norm2 += b.work.squaredNorm();
+      hkm_operator(b, b.Qz, b.Qt);  // 𝓛(Q); ⟨F₀, dY⟩ is formed directly (first_direction)
+      continue;
+    }
     b.Qt.resize(b.n, b.n);
     b.F0t.resize(b.n, b.n);
     with_size(b.n, [&](auto size) {
@@ -774,13 +842,17 @@ void Solver::direction(double eta, double rtau, bool scaled_needed) {
   rhs_ = eta * rp_;
   for (auto& b : psd_) {
     b.dY.resize(b.n, b.n);
-    with_size(b.n, [&](auto size) {
-      constexpr int N = decltype(size)::value;
-      using M = std::conditional_t<N == Eigen::Dynamic, Mat, Fixed<N>>;
-      const auto R = view<N>(b.R);
-      const M scaled = view<N>(b.G) - eta * view<N>(b.rdt);
-      r_x_rt<N>(R, scaled, view<N>(b.dY));
-    });
+    if (b.hkm) {
+      b.dY = b.G - eta * b.rdt;  // T = H − η 𝓛(rd)
+    } else {
+      with_size(b.n, [&](auto size) {
+        constexpr int N = decltype(size)::value;
+        using M = std::conditional_t<N == Eigen::Dynamic, Mat, Fixed<N>>;
+        const auto R = view<N>(b.R);
+        const M scaled = view<N>(b.G) - eta * view<N>(b.rdt);
+        r_x_rt<N>(R, scaled, view<N>(b.dY));
+      });
+    }
     b.dots(b.dY);
     for (std::size_t k = 0; k < b.terms.size(); ++k)
       if (b.terms[k].var < m_) rhs_[b.terms[k].var] += b.term_values[static_cast<Eigen::Index>(k)];
@@ -900,6 +972,7 @@ void Solver::refine_in_end_game(double eta, double tolerance, bool scaled_needed
   // The homogeneous builds overwrote dỸ and dZ̃; the predictor's second-order term reads them.
   if (!scaled_needed) return;
   for (auto& b : psd_) {
+    if (b.hkm) continue;  // its second-order term reads dY and dZ themselves
     with_size(b.n, [&](auto size) {
       constexpr int N = decltype(size)::value;
       rt_x_r<N>(view<N>(b.R), view<N>(b.dZ), view<N>(b.dZt));
@@ -924,6 +997,11 @@ void Solver::first_direction(double eta, double rtau) {
     b.set_coefs([&](const Term& t) { return t.var < m_ ? p_[t.var] : 0.0; });
     b.add(b.dZ);
     b.dZt.resize(b.n, b.n);
+    if (b.hkm) {
+      hkm_operator(b, b.dZ, b.dZt);  // 𝓛(P)
+      if (!fixed_tau_) f0y += (b.F0.array() * (b.G - eta * b.rdt - b.dZt).array()).sum();  // ⟨F₀, dY_p⟩
+      continue;
+    }
     with_size(b.n, [&](auto size) {
       constexpr int N = decltype(size)::value;
       const auto R = view<N>(b.R);
@@ -968,8 +1046,13 @@ void Solver::first_direction(double eta, double rtau) {
 // The complementarity equation holds by construction.
 void Solver::finish_direction(bool with_g) {
   for (auto& b : psd_) {
-    b.dYt.resize(b.n, b.n);
     b.dY.resize(b.n, b.n);
+    if (b.hkm) {  // dY = H − 𝓛(dZ), symmetric exactly (both are)
+      if (with_g) b.dY = b.G - b.dZt;
+      else b.dY = -b.dZt;
+      continue;
+    }
+    b.dYt.resize(b.n, b.n);
     with_size(b.n, [&](auto size) {
       constexpr int N = decltype(size)::value;
       const auto R = view<N>(b.R);
@@ -991,6 +1074,10 @@ void Solver::build_direction(const Vec& dx, double dtau, double eta, bool with_g
     b.set_coefs([&](const Term& t) { return t.var < m_ ? dx[t.var] : -dtau; });
     b.add(b.dZ);
     b.dZt.resize(b.n, b.n);
+    if (b.hkm) {
+      hkm_operator(b, b.dZ, b.dZt);
+      continue;
+    }
     with_size(b.n, [&](auto size) {
       constexpr int N = decltype(size)::value;
       const auto R = view<N>(b.R);
@@ -1177,7 +1264,7 @@ void Solver::save_best(double err) {
 void Solver::release_workspace() {
   end_game_start_.reset();
   for (auto& b : psd_)
-    for (Mat* m : {&b.F0, &b.Ly, &b.Lz, &b.R, &b.W, &b.rd, &b.rdt, &b.F0t, &b.Qz, &b.Qt, &b.dYt, &b.dZt, &b.dY,
+    for (Mat* m : {&b.F0, &b.Ly, &b.Lz, &b.R, &b.W, &b.Zinv, &b.hkm_work, &b.rd, &b.rdt, &b.F0t, &b.Qz, &b.Qt, &b.dYt, &b.dZt, &b.dY,
                    &b.dZ, &b.G, &b.work, &b.saved_dY, &b.saved_dZ, &b.sum_dY, &b.sum_dZ})
       m->resize(0, 0);
   schur_.reset();
@@ -1261,8 +1348,13 @@ Result Solver::run() {
   double previous_err = std::numeric_limits<double>::infinity();
   double previous_tau = 0;
   double best_cert = std::numeric_limits<double>::infinity();
-  if (log_ && settings_.verbosity > 0)
+  if (log_ && settings_.verbosity > 0) {
+    const auto hkm_blocks = std::count_if(psd_.begin(), psd_.end(), [](const PsdBlock& b) { return b.hkm; });
+    if (hkm_blocks > 0)
+      *log_ << "     HKM direction on " << hkm_blocks << " block(s) of order >= " << settings_.hkm_order
+            << " until the end game, NT on the others\n";
     *log_ << " it      primal obj        dual obj   p.infeas  d.infeas       gap        mu       tau     kappa   step\n";
+  }
   double last_alpha = 0;
   // Back to the iterate where τ was frozen (abandon_end_game), if that can still help: the stall
   // count starts afresh, and τ is not known to have settled.
@@ -1361,6 +1453,10 @@ Result Solver::run() {
     const double factor_before = t_factor_;
     // Predictor (affine scaling): G = −Λ, rτ = −τκ, η = 1.
     for (auto& b : psd_) {
+      if (b.hkm) {
+        b.G = -b.Y;  // H = −Y
+        continue;
+      }
       b.G.setZero(b.n, b.n);
       b.G.diagonal() = -b.lambda;
     }
@@ -1390,9 +1486,16 @@ Result Solver::run() {
     symmetrize_direction();
     const double alpha_a = std::min(1.0, max_step());
     double mu_a = (tau_ + alpha_a * dtau_) * (kappa_ + alpha_a * dkappa_);
-    for (auto& b : psd_)  // ⟨Λ + α dỸ, Λ + α dZ̃⟩
+    for (auto& b : psd_) {
+      if (b.hkm) {  // ⟨Y + α dY, Z + α dZ⟩, without n×n temporaries
+        const auto y = b.Y.reshaped(), z = b.Z.reshaped(), dy = b.dY.reshaped(), dz = b.dZ.reshaped();
+        mu_a += y.dot(z) + alpha_a * (dy.dot(z) + y.dot(dz)) + alpha_a * alpha_a * dy.dot(dz);
+        continue;
+      }
+      // ⟨Λ + α dỸ, Λ + α dZ̃⟩
       mu_a += alpha_a * alpha_a * (b.dYt.array() * b.dZt.array()).sum() +
               (b.lambda.array() * (b.lambda.array() + alpha_a * (b.dYt.diagonal() + b.dZt.diagonal()).array())).sum();
+    }
     mu_a += ((lp_.lambda + alpha_a * lp_.dyt).array() * (lp_.lambda + alpha_a * lp_.dzt).array()).sum();
     mu_a /= (nu_ + (fixed_tau_ ? 0.0 : 1.0));
     double sigma = std::clamp(std::pow(std::max(mu_a, 0.0) / mu_, 3.0), 0.0, 1.0);
@@ -1413,6 +1516,19 @@ Result Solver::run() {
     // do not use it, and take_step, which does, comes after both correctors.
     for (auto& b : psd_) {
       b.work.resize(b.n, b.n);
+      if (b.hkm) {  // sym(dYₐ dZₐ Z⁻¹)
+        b.hkm_work.resize(b.n, b.n);
+        if (b.n >= kLapackOrder) {
+          multiply(b.dY, false, b.dZ, false, b.hkm_work);
+          multiply(b.hkm_work, false, b.Zinv, false, b.work);
+        } else {
+          b.hkm_work.noalias() = b.dY * b.dZ;
+          b.work.noalias() = b.hkm_work * b.Zinv;
+        }
+        for (Eigen::Index j = 0; j < b.n; ++j)
+          for (Eigen::Index i = j + 1; i < b.n; ++i) b.work(i, j) = b.work(j, i) = 0.5 * (b.work(i, j) + b.work(j, i));
+        continue;
+      }
       with_size(b.n, [&](auto size) {
         constexpr int N = decltype(size)::value;
         auto corr = view<N>(b.work);
@@ -1424,6 +1540,10 @@ Result Solver::run() {
     lp_.corr = lp_.dyt.cwiseProduct(lp_.dzt);
     auto corrector = [&](double w) {
       for (auto& b : psd_) {
+        if (b.hkm) {  // H = σμZ⁻¹ − Y − w·sym(dYₐ dZₐ Z⁻¹)
+          b.G = (sigma * mu_) * b.Zinv - b.Y - w * b.work;
+          continue;
+        }
         b.G.resize(b.n, b.n);
         for (int j = 0; j < b.n; ++j)
           for (int i = 0; i < b.n; ++i) {

@@ -106,6 +106,9 @@ struct Settings {
   double end_game_tolerance = 1e-5;    // freeze τ below this error (0: never; docs/sdp.md)
   LinearSolver linear_solver = LinearSolver::automatic;
   double sparse_density_threshold = 0.2;  // automatic: CHOLMOD when the Schur pattern is sparser
+  // PSD blocks of at least this order take the HKM direction instead of NT's until the end game
+  // (0: none, NT everywhere; docs/sdp.md).  64: where the blocks' kernels go to BLAS.
+  int hkm_order = 64;
   int verbosity = 0;                   // 0 silent, 1 a line per iteration on the log stream
 
   // True when usable; otherwise false and *reason (if given) names the field, value and rule.
