@@ -237,7 +237,9 @@ TEST(Cli, SdpSolveMalformedFileExitsTwoWithLine) {
     CliRun hkm = run(good.string() + " --hkm-order -1", solve);
     EXPECT_EQ(hkm.code, 2);
     EXPECT_NE(hkm.err.find("--hkm-order = -1"), std::string::npos) << hkm.err;
-    EXPECT_EQ(run(good.string() + " --hkm-order 1", solve).code, 0);  // HKM on the 1×1 block
+    CliRun hkm_on = run(good.string() + " --hkm-order 1 --verbose", solve);  // HKM on the 1×1 block
+    EXPECT_EQ(hkm_on.code, 0) << hkm_on.err;
+    EXPECT_NE(hkm_on.err.find("HKM direction on 1 block(s) of order >= 1"), std::string::npos) << hkm_on.err;
   }
 }
 

@@ -165,7 +165,8 @@ TEST(BlockTerms, EverySchurRouteAndTheSvecFormMatchTheDefinition) {
 
 // The HKM direction's Schur entries ⟨Fₐ, Z⁻¹ F_c Y⟩ = tr(Fₐ Z⁻¹ F_c Y) by each route and by the
 // automatic choice, against the dense definition, for Z⁻¹ and Y of unrelated eigenvectors (the
-// NT routes' W appears twice; here the two sides differ, so a swapped factor shows).
+// NT routes' W appears twice; here the two sides differ, so a formula that mixes them up within
+// one product shows; swapping the two throughout gives M_ca = M_ac and cannot).
 TEST(BlockTerms, EveryHkmSchurRouteMatchesTheDefinition) {
   std::mt19937 rng(20261221);
   for (int n : {1, 2, 5, 9, 13, 65}) {  // 65: the full route's product by BLAS

@@ -165,7 +165,8 @@ TEST(DenseLapack, CholeskyFactorsSolvesAndRejectsIndefiniteMatrices) {
 }
 
 // The triangular kernels of the HKM direction: L⁻¹B, B L and (L Lᵀ)⁻¹, reading L's lower
-// triangle only, against Eigen, through maps with a leading dimension larger than the rows.
+// triangle only, against Eigen (lower_solve's B a map with a leading dimension larger than its
+// rows).
 TEST(DenseLapack, TriangularSolveProductAndInverseReadTheLowerTriangle) {
   std::mt19937 rng(17);
   for (Eigen::Index n : {0, 1, 9, 70}) {

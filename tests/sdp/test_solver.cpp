@@ -86,6 +86,13 @@ Planted planted(unsigned seed, const std::vector<int>& psd_sizes, int lp_size, i
   return out;
 }
 
+// Default settings but for the order from which blocks take the HKM direction.
+Settings with_hkm_order(int order) {
+  Settings s;
+  s.hkm_order = order;
+  return s;
+}
+
 // The planted optimum met: solved, the objective and the errors to 1e-7, the unique x (strict
 // complementarity), Y and Z in their cones.
 void expect_planted_optimum(const Planted& t, const Result& r) {
@@ -111,9 +118,7 @@ TEST(SdpSolver, TheHkmDirectionReachesThePlantedOptimum) {
   Planted t = planted(31, {70, 12, 5, 1}, 3, 10);
   for (int order : {1, 9, 64, 0}) {
     SCOPED_TRACE(::testing::Message() << "hkm_order = " << order);
-    Settings s;
-    s.hkm_order = order;
-    const Result r = solve(t.problem, s);
+    const Result r = solve(t.problem, with_hkm_order(order));
     expect_planted_optimum(t, r);
     EXPECT_LE(r.info.iterations, 30);
   }
@@ -200,6 +205,54 @@ Problem graph_partition(int n, unsigned seed) {
   return p;
 }
 
+// A max-cut relaxation shaped like SDPLIB's mcp problems: maximize ⟨L/4, Y⟩ subject to
+// diag(Y) = 1, L the Laplacian of a random graph; Fᵢ = eᵢeᵢᵀ, cᵢ = 1, F₀ = L/4.
+Problem max_cut(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  Problem p;
+  p.num_variables = n;
+  p.blocks.push_back({BlockKind::psd, n});
+  p.c = VectorXd::Ones(n);
+  std::vector<int> degree(static_cast<std::size_t>(n), 0);
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      if (uniform(rng) < 0.1) {
+        p.add(0, 0, i, j, -0.25);
+        ++degree[static_cast<std::size_t>(i)], ++degree[static_cast<std::size_t>(j)];
+      }
+  for (int i = 0; i < n; ++i) {
+    if (degree[static_cast<std::size_t>(i)] > 0) p.add(0, 0, i, i, 0.25 * degree[static_cast<std::size_t>(i)]);
+    p.add(i + 1, 0, i, i, 1.0);
+  }
+  return p;
+}
+
+// HKM (the default for this 90×90 block) against NT on the same max-cut problem: the same
+// optimum, in at most as many iterations as NT (these are what a broken HKM direction shows:
+// without its Mehrotra term SDPLIB's mcp100 took 17 iterations instead of 12, with Lᵧ dropped
+// from the τ pivot it ended in numerical-error), and the log says which direction ran and that
+// NT took over in the end game.
+TEST(SdpSolver, TheHkmDirectionMatchesNtOnMaxCut) {
+  const Problem p = max_cut(90, 5u);
+  Settings s;
+  s.verbosity = 1;
+  std::ostringstream hkm_log, nt_log;
+  const Result hkm = solve(p, s, &hkm_log);
+  s.hkm_order = 0;
+  const Result nt = solve(p, s, &nt_log);
+  ASSERT_EQ(hkm.info.status, Status::solved) << hkm.info.FullReport() << hkm_log.str();
+  ASSERT_EQ(nt.info.status, Status::solved) << nt.info.FullReport();
+  EXPECT_LE(worst(hkm.info), 1e-8);
+  EXPECT_NEAR(hkm.info.primal_objective, nt.info.primal_objective, 1e-7 * (1 + std::fabs(nt.info.primal_objective)));
+  EXPECT_LE(hkm.info.iterations, nt.info.iterations) << hkm_log.str() << nt_log.str();
+  const std::string text = hkm_log.str();
+  EXPECT_NE(text.find("HKM direction on 1 block(s) of order >= 64"), std::string::npos) << text;
+  EXPECT_NE(text.find("end game: tau frozen"), std::string::npos) << text;
+  EXPECT_NE(text.find("end game: NT direction on a block of order 90"), std::string::npos) << text;
+  EXPECT_EQ(nt_log.str().find("HKM"), std::string::npos) << nt_log.str();
+}
+
 // With HKM (forced below its default order) as well: n = 30 with HKM ends at 1.1e-7, the kind of
 // miss that made HKM hand over to NT in the end game and keeps it off small blocks by default.
 TEST(SdpSolver, ProblemsWithoutInteriorReachFullAccuracy) {
@@ -207,9 +260,8 @@ TEST(SdpSolver, ProblemsWithoutInteriorReachFullAccuracy) {
        {std::tuple{30, 2u, 0}, std::tuple{50, 4u, 0}, std::tuple{50, 4u, 1}, std::tuple{80, 6u, 64}}) {
     SCOPED_TRACE(::testing::Message() << "n = " << n << ", hkm_order = " << hkm);
     const Problem p = graph_partition(n, seed);
-    Settings s;
-    s.hkm_order = hkm;  // NT throughout, or HKM until the end game (64: the default, on n = 80)
-    Result r = solve(p, s);
+    // NT throughout, or HKM until the end game (64: the default, on n = 80).
+    Result r = solve(p, with_hkm_order(hkm));
     EXPECT_TRUE(r.info.status == Status::solved || r.info.status == Status::solved_inaccurate) << r.info.FullReport();
     EXPECT_LE(worst(r.info), 1e-7) << r.info.FullReport();
     EXPECT_NEAR(r.info.primal_objective, r.info.dual_objective, 1e-6 * (1 + std::fabs(r.info.primal_objective)));
@@ -322,9 +374,7 @@ TEST(SdpSolver, NoConstraintsFeasibleAndInfeasible) {
   p.add(0, 0, 0, 0, 1.0);  // Z = −diag(1, −1): not PSD, no x to fix it
   p.add(0, 0, 1, 1, -1.0);
   for (int hkm : {0, 1}) {  // NT's direction and HKM's
-    Settings s;
-    s.hkm_order = hkm;
-    r = solve(p, s);
+    r = solve(p, with_hkm_order(hkm));
     ASSERT_EQ(r.info.status, Status::primal_infeasible) << hkm << "\n" << r.info.FullReport();
     const auto& Y = r.solution.primal_infeasibility_certificate;
     EXPECT_GE(min_eigenvalue(Y), -1e-12);
@@ -407,9 +457,7 @@ TEST(SdpSolver, FreeVariablesTakeEitherSign) {
   // Give x3 a cost: the primal is unbounded, with certificate x = (0, 0, −1/c3).
   p.c[2] = 2.0;
   for (int hkm : {0, 1}) {  // NT's direction and HKM's
-    Settings s;
-    s.hkm_order = hkm;
-    r = solve(p, s);
+    r = solve(p, with_hkm_order(hkm));
     ASSERT_EQ(r.info.status, Status::dual_infeasible) << hkm << "\n" << r.info.FullReport();
     const VectorXd& d = r.solution.dual_infeasibility_certificate;
     EXPECT_NEAR(p.c.dot(d), -1.0, 1e-9);

@@ -651,10 +651,12 @@ void Solver::scaling() {
   for (auto& b : psd_) {
     // NT in the end game: its directions are formed in the scaled space, HKM's in the original
     // one, whose rounding (about ε‖Z⁻¹‖‖Y‖‖dZ‖) reaches the small eigenvalues of iterates near
-    // the boundary (gpp100 ended at 1.3e-7 in 49 iterations with HKM to the end, at 2.5e-8 in
+    // the boundary (gpp100 ended at 7.2e-8 in 52 iterations with HKM to the end, at 3.6e-8 in
     // 45 with this switch).  For good: an abandoned end game goes on with NT.  There is no
-    // previous Λ to choose the first NT scaling's eigensolver by (spread_unknown).
+    // previous Λ to choose the first NT scaling's eigensolver by (spread_unknown).  After the
+    // early end game's freeze (run()) a block finishes that iteration with HKM and switches here.
     if (b.hkm && fixed_tau_) {
+      if (log_ && settings_.verbosity > 0) *log_ << "     end game: NT direction on a block of order " << b.n << '\n';
       b.hkm = false;
       b.spread_unknown = true;
       b.Zinv.resize(0, 0), b.hkm_work.resize(0, 0);
@@ -1269,6 +1271,7 @@ void Solver::release_workspace() {
       m->resize(0, 0);
   schur_.reset();
   block_schur_.release();
+  hkm_row_.resize(0);
 }
 
 void Solver::fill_result(Result& r, Status status, const std::string& message) {
