@@ -61,15 +61,20 @@ void r_x_rt(const RM& R, const XM& X, OM&& out) {
   M rx = small_product<N>(R, X);
   out.noalias() = small_product<N>(rx, R.transpose());
 }
+// out ← ½(out + outᵀ), in place (a temporary would be n² per call).
+template <class OM>
+void symmetrize_in_place(OM&& out) {
+  for (Eigen::Index j = 0; j < out.cols(); ++j)
+    for (Eigen::Index i = j + 1; i < out.rows(); ++i) out(i, j) = out(j, i) = 0.5 * (out(i, j) + out(j, i));
+}
 // R Rᵀ into out, exactly symmetric (the Schur routes read one triangle of it): dsyrk for large
-// blocks (half a product's arithmetic), Eigen's product with its two triangles averaged below.
+// blocks (half a product's arithmetic), Eigen's product with its two triangles averaged.
 template <int N, class RM, class OM>
 void r_rt(const RM& R, OM&& out) {
   if constexpr (N == Eigen::Dynamic)
     if (R.rows() >= kLapackOrder) return gram(R, false, out);
   out.noalias() = small_product<N>(R, R.transpose());
-  for (Eigen::Index j = 0; j < out.cols(); ++j)  // in place: a temporary would be n² per call
-    for (Eigen::Index i = j + 1; i < out.rows(); ++i) out(i, j) = out(j, i) = 0.5 * (out(i, j) + out(j, i));
+  symmetrize_in_place(out);
 }
 // op(A) op(B) into out, likewise.
 // The transposes are template parameters so that each call compiles one Eigen product, not four.

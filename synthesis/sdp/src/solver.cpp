@@ -161,19 +161,15 @@ struct PsdBlock : BlockTerms {
 // 𝓛(X) = ½(Z⁻¹ X Y + Y X Z⁻¹), the HKM direction's counterpart of NT's W X W: the linearized
 // complementarity Y Z + dY Z + Y dZ = σμI − dYₐ dZₐ, multiplied by Z⁻¹ on the right and
 // symmetrized, is dY + 𝓛(dZ) = σμZ⁻¹ − Y − sym(dYₐ dZₐ Z⁻¹).  X symmetric; out (not X) exactly symmetric.
-void hkm_operator(PsdBlock& b, const Mat& x, Mat& out) {
-  b.hkm_work.resize(b.n, b.n);
-  out.resize(b.n, b.n);
-  if (b.n >= kLapackOrder) {
-    multiply(b.Zinv, false, x, false, b.hkm_work);
-    multiply(b.hkm_work, false, b.Y, false, out);
-  } else {
-    b.hkm_work.noalias() = b.Zinv * x;
-    out.noalias() = b.hkm_work * b.Y;
-  }
-  for (Eigen::Index j = 0; j < b.n; ++j)
-    for (Eigen::Index i = j + 1; i < b.n; ++i) out(i, j) = out(j, i) = 0.5 * (out(i, j) + out(j, i));
+// out = sym(A B C) for n×n A, B, C (BLAS for large blocks, block_kernels.hpp); A B in scratch.
+void symmetric_triple_product(const Mat& a, const Mat& b, const Mat& c, Mat& scratch, Mat& out) {
+  scratch.resize(a.rows(), b.cols());
+  out.resize(a.rows(), c.cols());
+  product<Eigen::Dynamic, false, false>(a, b, scratch);
+  product<Eigen::Dynamic, false, false>(scratch, c, out);
+  symmetrize_in_place(out);
 }
+void hkm_operator(PsdBlock& b, const Mat& x, Mat& out) { symmetric_triple_product(b.Zinv, x, b.Y, b.hkm_work, out); }
 
 // The LP block: row l of every Fᵢ that touches it.
 struct LpBlock {
@@ -667,8 +663,7 @@ void Solver::scaling() {
         Mat inverse = Mat::Identity(b.n, b.n);  // L⁻¹, then L⁻ᵀ L⁻¹
         b.Lz.triangularView<Eigen::Lower>().solveInPlace(inverse);
         b.Zinv.noalias() = inverse.transpose() * inverse;
-        for (Eigen::Index j = 0; j < b.n; ++j)
-          for (Eigen::Index i = j + 1; i < b.n; ++i) b.Zinv(i, j) = b.Zinv(j, i) = 0.5 * (b.Zinv(i, j) + b.Zinv(j, i));
+        symmetrize_in_place(b.Zinv);
       }
       hkm_operator(b, b.rd, b.rdt);
       continue;
@@ -1186,9 +1181,7 @@ bool Solver::take_step(double alpha) {
 // iterations it made Y a different matrix for each of them (hinf1: ⟨Y, Z⟩ summed to a negative
 // number while both were confirmed positive definite).  Y stays exactly symmetric when every dY is.
 void Solver::symmetrize_direction() {
-  for (auto& b : psd_)
-    for (int j = 0; j < b.n; ++j)
-      for (int i = j + 1; i < b.n; ++i) b.dY(i, j) = b.dY(j, i) = 0.5 * (b.dY(i, j) + b.dY(j, i));
+  for (auto& b : psd_) symmetrize_in_place(b.dY);
 }
 
 void Solver::save_direction() {
@@ -1520,16 +1513,7 @@ Result Solver::run() {
     for (auto& b : psd_) {
       b.work.resize(b.n, b.n);
       if (b.hkm) {  // sym(dYₐ dZₐ Z⁻¹)
-        b.hkm_work.resize(b.n, b.n);
-        if (b.n >= kLapackOrder) {
-          multiply(b.dY, false, b.dZ, false, b.hkm_work);
-          multiply(b.hkm_work, false, b.Zinv, false, b.work);
-        } else {
-          b.hkm_work.noalias() = b.dY * b.dZ;
-          b.work.noalias() = b.hkm_work * b.Zinv;
-        }
-        for (Eigen::Index j = 0; j < b.n; ++j)
-          for (Eigen::Index i = j + 1; i < b.n; ++i) b.work(i, j) = b.work(j, i) = 0.5 * (b.work(i, j) + b.work(j, i));
+        symmetric_triple_product(b.dY, b.dZ, b.Zinv, b.hkm_work, b.work);
         continue;
       }
       with_size(b.n, [&](auto size) {
