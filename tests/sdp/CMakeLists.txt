@@ -5,6 +5,13 @@ trailercert_add_test(test_sdp
   LABELS "fast;sanitize"
   ENVIRONMENT OPENBLAS_NUM_THREADS=1)
 target_include_directories(test_sdp PRIVATE ${PROJECT_SOURCE_DIR}/synthesis/sdp/src)  # dense_lapack.hpp, small_dense.hpp, block_terms.hpp, schur.hpp
+# The extended-precision build's dense kernels (src/real.hpp, src/dense_eigen.cpp).
+trailercert_add_test(test_sdp_extended
+  SOURCES test_dense_eigen.cpp
+  LIBS trailercert::sdp
+  LABELS "fast;sanitize")
+target_include_directories(test_sdp_extended PRIVATE ${PROJECT_SOURCE_DIR}/synthesis/sdp/src)
+target_compile_definitions(test_sdp_extended PRIVATE TRAILERCERT_SDP_EXTENDED)
 # SDPLIB accuracy: every file in ${TRAILERCERT_SHARED_DIR}/data/sdplib (skipped when absent).
 trailercert_add_test(test_sdplib
   SOURCES test_sdplib.cpp

@@ -104,6 +104,70 @@ void expect_planted_optimum(const Planted& t, const Result& r) {
   EXPECT_GE(min_eigenvalue(r.solution.Z), -1e-12);
 }
 
+Settings with_precision(Precision precision) {
+  Settings s;
+  s.precision = precision;
+  return s;
+}
+
+// The extended-precision build (src/real.hpp) on its own: the planted optimum on every kind of
+// block (fixed sizes, svec, Eigen's dynamic kernels, and a block of order 70, which the double
+// build gives to BLAS and HKM and the extended one keeps on Eigen with HKM), to the same bounds
+// as the double build; the result says which build produced it.
+TEST(SdpSolver, ExtendedPrecisionReachesThePlantedOptimum) {
+  Planted t = planted(31, {70, 12, 5, 1}, 3, 10);
+  const Result r = solve(t.problem, with_precision(Precision::extended));
+  expect_planted_optimum(t, r);
+  EXPECT_TRUE(r.info.extended_precision);
+  const Result d = solve(t.problem, with_precision(Precision::standard));
+  expect_planted_optimum(t, d);
+  EXPECT_FALSE(d.info.extended_precision);
+  // A problem of the double build's sparse size is factored densely in extended precision.
+  Settings sparse = with_precision(Precision::extended);
+  sparse.linear_solver = LinearSolver::sparse;
+  const Result s = solve(t.problem, sparse);
+  expect_planted_optimum(t, s);
+  EXPECT_FALSE(s.info.sparse_schur);
+}
+
+// Precision::automatic: a tolerance below what double arithmetic reaches (1e-15 on this
+// problem) ends the double solve short of it; the problem is small, so it is solved again in
+// extended precision, which meets it.  With no work allowed for that (extended_max_work = 0),
+// or with precision standard, the double result stands.
+// Precision::automatic with a tolerance that neither precision can meet (1e-17: the returned
+// solution is double): the double solve ends short of it, the problem is small, so it is solved
+// again in extended precision, and whichever result has the smaller errors is returned — never
+// a worse one than double alone.  With no work allowed for the retry (extended_max_work = 0) the
+// result is the double one, as with precision standard.
+TEST(SdpSolver, ExtendedPrecisionTakesOverWhereDoubleFallsShort) {
+  Planted t = planted(5, {4, 3, 6}, 5, 12);
+  Settings s;
+  s.tolerance = 1e-17;
+  s.precision = Precision::standard;
+  const Result d = solve(t.problem, s);
+  ASSERT_EQ(d.info.status, Status::solved_inaccurate) << d.info.FullReport();
+  EXPECT_FALSE(d.info.extended_precision);
+  s.precision = Precision::extended;
+  const Result e = solve(t.problem, s);
+  EXPECT_TRUE(e.info.extended_precision);
+  // On this problem extended precision ends closer to the optimum (1.8e-16 against 4.8e-16).
+  EXPECT_LE(worst(e.info), worst(d.info));
+  s.precision = Precision::automatic;
+  s.verbosity = 1;
+  std::ostringstream log;
+  const Result r = solve(t.problem, s, &log);
+  EXPECT_NE(log.str().find("solving again in extended precision"), std::string::npos) << log.str();
+  EXPECT_EQ(r.info.extended_precision, worst(e.info) < worst(d.info));
+  EXPECT_EQ(r.info.dimacs, r.info.extended_precision ? e.info.dimacs : d.info.dimacs);
+  EXPECT_LE(worst(r.info), worst(d.info));
+  EXPECT_NE(r.info.FullReport().find(r.info.extended_precision ? "extended (long double)" : "double"), std::string::npos);
+  s.verbosity = 0;
+  s.extended_max_work = 0;
+  const Result none = solve(t.problem, s);
+  EXPECT_FALSE(none.info.extended_precision);
+  EXPECT_EQ(none.info.dimacs, d.info.dimacs);
+}
+
 // Blocks of order 64 and above take the BLAS/LAPACK route (src/dense_lapack.hpp), 63 Eigen's
 // dynamic one: both in one problem, with the planted optimum to meet.
 TEST(SdpSolver, LargeBlocksOnBothRoutesReachThePlantedOptimum) {
@@ -279,6 +343,9 @@ TEST(SdpSolver, AFailedEndGameIsAbandonedAndItsBestIterateKept) {
   Settings s;
   s.end_game_tolerance = 1e-2;
   s.verbosity = 1;
+  // The double solve's own course: the automatic retry in extended precision (which solves this
+  // one, 5.9e-9 in 46 iterations) would add its own freeze to the log.
+  s.precision = Precision::standard;
   std::ostringstream kept_log;
   const Result kept = solve(p, s, &kept_log);
   EXPECT_EQ(kept_log.str().find("end game abandoned"), std::string::npos) << kept_log.str();
@@ -508,6 +575,16 @@ TEST(SdpSolver, SettingsAreValidated) {
   s.hkm_order = -1;
   EXPECT_FALSE(s.IsValid(&why));
   EXPECT_NE(why.find("hkm_order = -1"), std::string::npos);
+  s = {};
+  s.extended_max_work = -1;
+  EXPECT_FALSE(s.IsValid(&why));
+  EXPECT_NE(why.find("extended_max_work = -1"), std::string::npos);
+  s.extended_max_work = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(s.IsValid(&why));
+  s = {};
+  s.precision = static_cast<Precision>(7);
+  EXPECT_FALSE(s.IsValid(&why));
+  EXPECT_NE(why.find("precision = 7"), std::string::npos);
   s = {};
   s.time_limit_seconds = -1;
   EXPECT_FALSE(s.IsValid(&why));

@@ -21,6 +21,7 @@ struct SdpSolveOptions {
   double time_limit = 0.0;
   std::string linear_solver = "automatic";
   int hkm_order = sdp::Settings{}.hkm_order;
+  std::string precision = "automatic";
   bool verbose = false;
 };
 
@@ -45,6 +46,9 @@ int run_sdp_solve(const SdpSolveOptions& o) {
   settings.linear_solver = o.linear_solver == "dense"    ? sdp::LinearSolver::dense
                            : o.linear_solver == "sparse" ? sdp::LinearSolver::sparse
                                                          : sdp::LinearSolver::automatic;
+  settings.precision = o.precision == "double"     ? sdp::Precision::standard
+                       : o.precision == "extended" ? sdp::Precision::extended
+                                                   : sdp::Precision::automatic;
   std::string why;
   if (!settings.IsValid(&why)) {
     // The option behind the settings field that IsValid names first.
@@ -82,6 +86,7 @@ int run_sdp_solve(const SdpSolveOptions& o) {
     j["seconds"] = info.seconds;
     j["phase_seconds"] = {{"schur", info.schur_seconds}, {"factor", info.factor_seconds}, {"step", info.step_seconds}};
     j["schur_complement"] = info.sparse_schur ? "sparse" : "dense";
+    j["precision"] = info.extended_precision ? "extended" : "double";
     j["variables"] = problem.num_variables;
     j["blocks"] = problem.blocks.size();
     if (info.status == sdp::Status::primal_infeasible || info.status == sdp::Status::dual_infeasible)
@@ -106,6 +111,12 @@ void configure_sdp_solve(CLI::App& command, int& exit_code) {
       ->check(CLI::IsMember({"automatic", "dense", "sparse"}))
       ->capture_default_str();
   command.add_option("--hkm-order", opts->hkm_order, "blocks of at least this order take the HKM direction (0: none)")
+      ->capture_default_str();
+  command
+      .add_option("--precision", opts->precision,
+                  "double, extended (long double), or automatic: double, and extended again when that "
+                  "falls short of the tolerance on a small problem")
+      ->check(CLI::IsMember({"automatic", "double", "extended"}))
       ->capture_default_str();
   command.add_flag("--verbose", opts->verbose, "one line per iteration on stderr");
   command.footer("Exit codes: 0 solved, 1 primal or dual infeasible (certificate found), 2 bad input,\n"

@@ -2,21 +2,23 @@
 // Schur assembly (block_terms.cpp).
 #pragma once
 
+#include "real.hpp"
+
 #include <Eigen/Dense>
 #include <type_traits>
 
 #include "dense_lapack.hpp"
 
-namespace trailercert::sdp::detail {
+TRAILERCERT_SDP_DETAIL_BEGIN
 
-using Mat = Eigen::MatrixXd;
-using Vec = Eigen::VectorXd;
+using Mat = RealMatrix;
+using Vec = RealVector;
 
 // Small blocks dominate the LMIs synthesis writes (1,024 blocks of 4×4 is typical): the
 // per-block kernels are instantiated for fixed sizes 1..8, where Eigen unrolls and allocates
 // nothing, and for dynamic sizes above.
 template <int N>
-using Fixed = Eigen::Matrix<double, N, N>;
+using Fixed = Eigen::Matrix<Real, N, N>;
 template <int N>
 auto view(Mat& M) {
   if constexpr (N == Eigen::Dynamic) return Eigen::Map<Mat>(M.data(), M.rows(), M.cols());
@@ -107,4 +109,4 @@ decltype(auto) with_size(Eigen::Index n, F&& f) {
   }
 }
 
-}  // namespace trailercert::sdp::detail
+TRAILERCERT_SDP_DETAIL_END

@@ -10,16 +10,16 @@
 
 #include "block_kernels.hpp"
 
-namespace trailercert::sdp::detail {
+TRAILERCERT_SDP_DETAIL_BEGIN
 
-void Term::add_entry(int r, int c, double v) {
+void Term::add_entry(int r, int c, Real v) {
   row.push_back(r), col.push_back(c), value.push_back(v);
   half.push_back(r == c ? 0.5 * v : v);
   nonzeros += r == c ? 1 : 2;
 }
 
-double dot_term(const Term& t, const Mat& M) {
-  double s = 0;
+Real dot_term(const Term& t, const Mat& M) {
+  Real s = 0;
   for (std::size_t e = 0; e < t.value.size(); ++e) {
     const int i = t.row[e], j = t.col[e];
     s += t.value[e] * (i == j ? M(i, i) : M(i, j) + M(j, i));
@@ -27,10 +27,10 @@ double dot_term(const Term& t, const Mat& M) {
   return s;
 }
 
-void add_term(const Term& t, double scale, Mat& M) {
+void add_term(const Term& t, Real scale, Mat& M) {
   for (std::size_t e = 0; e < t.value.size(); ++e) {
     const int i = t.row[e], j = t.col[e];
-    const double v = scale * t.value[e];
+    const Real v = scale * t.value[e];
     M(i, j) += v;
     if (i != j) M(j, i) += v;
   }
@@ -80,7 +80,7 @@ constexpr std::array<std::pair<int, int>, N*(N + 1) / 2> svec_positions() {
 // F̃ of the block, its row count fixed at compile time where S is.
 template <int S>
 auto svec_columns(const BlockTerms& b) {
-  return Eigen::Map<const Eigen::Matrix<double, S, Eigen::Dynamic>>(b.svec_terms.data(), b.svec_terms.rows(),
+  return Eigen::Map<const Eigen::Matrix<Real, S, Eigen::Dynamic>>(b.svec_terms.data(), b.svec_terms.rows(),
                                                                      b.svec_terms.cols());
 }
 // A svec work vector: on the stack for a fixed S (a view of b.svec_work executed 6 % more
@@ -88,22 +88,22 @@ auto svec_columns(const BlockTerms& b) {
 template <int S>
 auto svec_vector(BlockTerms& b) {
   if constexpr (S == Eigen::Dynamic) return Eigen::Map<Vec>(b.svec_work.data(), b.svec_work.size());
-  else return Eigen::Matrix<double, S, 1>();
+  else return Eigen::Matrix<Real, S, 1>();
 }
 
 // The svec form's entries ⟨F̃ₐ, G_c⟩, G = K F̃, for a sparse F̃ (the Lyapunov LMIs' terms fill
 // 15 of the 36 svec entries of an 8×8 block): Σₑ F̃ₐ[rₑ] Gᵀ[c, rₑ] over F̃ₐ's nonzeros e for all
 // c ≥ a at once, as axpys of contiguous pieces of Gᵀ's columns (gt: nt × svec length, column
 // major) into out[c + a·ld].
-void schur_by_rows(const BlockTerms& b, const double* gt, double* out, Eigen::Index ld) {
+void schur_by_rows(const BlockTerms& b, const Real* gt, Real* out, Eigen::Index ld) {
   const auto nt = static_cast<Eigen::Index>(b.terms.size());
   for (Eigen::Index a = 0; a < nt; ++a) {
-    double* row = out + a * ld + a;
+    Real* row = out + a * ld + a;
     const Eigen::Index later = nt - a;
     std::fill(row, row + later, 0.0);
     for (int e = b.svec_start[static_cast<std::size_t>(a)]; e < b.svec_start[static_cast<std::size_t>(a) + 1]; ++e) {
-      const double v = b.svec_values[static_cast<std::size_t>(e)];
-      const double* g = gt + b.svec_rows[static_cast<std::size_t>(e)] * nt + a;
+      const Real v = b.svec_values[static_cast<std::size_t>(e)];
+      const Real* g = gt + b.svec_rows[static_cast<std::size_t>(e)] * nt + a;
       for (Eigen::Index c = 0; c < later; ++c) row[c] += v * g[c];
     }
   }
@@ -114,7 +114,7 @@ void schur_by_rows(const BlockTerms& b, const double* gt, double* out, Eigen::In
 // Fₐ's entry e and pair, inlined into the innermost loop, reads the scaling matrices' columns of
 // that entry.  Entry by entry of Fₐ, so that those columns stay in the cache for every c.
 template <class Entry>
-void sum_over_pairs(const BlockTerms& b, std::size_t a, double* sums, Entry&& entry) {
+void sum_over_pairs(const BlockTerms& b, std::size_t a, Real* sums, Entry&& entry) {
   const Term& ta = b.terms[a];
   for (std::size_t e = 0; e < ta.value.size(); ++e) {
     const auto [weight, pair] = entry(e);
@@ -122,8 +122,8 @@ void sum_over_pairs(const BlockTerms& b, std::size_t a, double* sums, Entry&& en
       const Term& tc = b.terms[c];
       const int* k = tc.row.data();
       const int* l = tc.col.data();
-      const double* h = tc.half.data();
-      double inner = 0;
+      const Real* h = tc.half.data();
+      Real inner = 0;
       for (std::size_t f = 0, nf = tc.half.size(); f < nf; ++f) inner += h[f] * pair(k[f], l[f]);
       sums[c - a] += weight * inner;
     }
@@ -138,18 +138,18 @@ void BlockTerms::plan() {
   std::sort(terms.begin(), terms.end(), [](const Term& a, const Term& c) {
     return a.nonzeros != c.nonzeros ? a.nonzeros > c.nonzeros : a.var < c.var;
   });
-  const double order = n;
+  const Real order = n;
   // Multiply–adds per term a, with `later` the upper-triangle entries of the terms c ≥ a: full
   // forms W Fₐ W (n³), rows forms Fₐ W and one length-n dot per later entry, pairs takes two
   // products per pair of upper entries.
-  double later = 0, sparse_cost = 0;
+  Real later = 0, sparse_cost = 0;
   for (auto it = terms.rbegin(); it != terms.rend(); ++it) {
-    const double nnz = it->nonzeros;
-    const double upper = static_cast<double>(it->value.size());
+    const Real nnz = it->nonzeros;
+    const Real upper = static_cast<Real>(it->value.size());
     later += upper;
-    const double full = nnz * order + order * order * order + later;
-    const double rows = nnz * order + order * later;
-    const double pairs = 2 * upper * later;
+    const Real full = nnz * order + order * order * order + later;
+    const Real rows = nnz * order + order * later;
+    const Real pairs = 2 * upper * later;
     it->route = (pairs <= rows && pairs <= full) ? Term::Route::pairs
                 : (rows <= full)                  ? Term::Route::rows
                                                   : Term::Route::full;
@@ -161,7 +161,7 @@ void BlockTerms::plan() {
   // 1–2.  (The count leaves out A(M) and A*(c), s·T against the terms' nonzeros, six or more
   // times per iteration: small next to the Schur entries for the blocks chosen.)  Measured with
   // callgrind over whole benchmark runs in docs/sdp.md.
-  const double sv = order * (order + 1) / 2, nt = static_cast<double>(terms.size());
+  const Real sv = order * (order + 1) / 2, nt = static_cast<Real>(terms.size());
   svec = false;
   if (n >= 4 && n <= 8 && !terms.empty() && (sv * sv + sv * nt) * nt <= 3 * sparse_cost) use_svec();
 }
@@ -182,7 +182,7 @@ void BlockTerms::use_svec() {
   svec_rows.clear(), svec_values.clear();
   for (Eigen::Index t = 0; t < svec_terms.cols(); ++t) {
     for (Eigen::Index p = 0; p < dim; ++p)
-      if (const double v = svec_terms(p, t); v != 0.0) svec_rows.push_back(static_cast<int>(p)), svec_values.push_back(v);
+      if (const Real v = svec_terms(p, t); v != 0.0) svec_rows.push_back(static_cast<int>(p)), svec_values.push_back(v);
     svec_start.push_back(static_cast<int>(svec_rows.size()));
   }
   // Row by row where F̃ is sparse and the rows are long enough to vectorize (BlockSchur::begin):
@@ -204,7 +204,7 @@ void BlockTerms::dots(const Mat& M) {
     constexpr int N = order_of_svec<S>();
     const int order = N == Eigen::Dynamic ? n : N;  // a constant where S is: the loops unroll
     const auto m = view<N>(M);
-    const double r = std::sqrt(0.5);
+    const Real r = std::sqrt(0.5);
     auto v = svec_vector<S>(*this);
     for (int j = 0, k = 0; j < order; ++j) {
       v[k++] = m(j, j);
@@ -221,12 +221,12 @@ void BlockTerms::add(Mat& M) {
   assert(M.rows() == n && M.cols() == n);
   if (!svec) {
     for (std::size_t t = 0; t < terms.size(); ++t)
-      if (const double c = term_coefs[static_cast<Eigen::Index>(t)]; c != 0.0) add_term(terms[t], c, M);
+      if (const Real c = term_coefs[static_cast<Eigen::Index>(t)]; c != 0.0) add_term(terms[t], c, M);
     return;
   }
   with_svec_rows(n, [&](auto rows) {
     constexpr int S = decltype(rows)::value;
-    const double r = std::sqrt(0.5);
+    const Real r = std::sqrt(0.5);
     const auto ft = svec_columns<S>(*this);
     auto v = svec_vector<S>(*this);
     if constexpr (S == Eigen::Dynamic) {
@@ -234,7 +234,7 @@ void BlockTerms::add(Mat& M) {
     } else {
       v.setZero();
       for (Eigen::Index t = 0; t < ft.cols(); ++t)
-        if (const double c = term_coefs[t]; c != 0.0) v += c * ft.col(t);
+        if (const Real c = term_coefs[t]; c != 0.0) v += c * ft.col(t);
     }
     constexpr int N = order_of_svec<S>();
     const int order = N == Eigen::Dynamic ? n : N;  // a constant where S is: the loops unroll
@@ -290,11 +290,11 @@ void BlockSchur::begin(const BlockTerms& b, const Mat& W, Mat& work, Mat& produc
     const auto w = view<N>(W);
     const auto terms = svec_columns<S>(b);
     const Eigen::Index dim = terms.rows(), nt = terms.cols();
-    Eigen::Map<Eigen::Matrix<double, S, S>> kron(kron_.data(), dim, dim);  // kron_: at least dim²
-    const double root2 = std::sqrt(2.0);
+    Eigen::Map<Eigen::Matrix<Real, S, S>> kron(kron_.data(), dim, dim);  // kron_: at least dim²
+    const Real root2 = std::sqrt(2.0);
     // K's entries (p, q) and (q, p) for svec positions p = (i, j) and q = (k, l).
     const auto set_kron = [&](int p, int q, int i, int j, int k, int l) {
-      const double c = 0.5 * (i == j ? 1.0 : root2) * (k == l ? 1.0 : root2);
+      const Real c = 0.5 * (i == j ? 1.0 : root2) * (k == l ? 1.0 : root2);
       kron(p, q) = kron(q, p) = c * (w(i, k) * w(j, l) + w(i, l) * w(j, k));
     };
     if constexpr (S != Eigen::Dynamic) {
@@ -315,16 +315,16 @@ void BlockSchur::begin(const BlockTerms& b, const Mat& W, Mat& work, Mat& produc
     // ⟨F̃ₐ, G_c⟩ for a ≤ c into local_, which holds entry (a, c) at (c, a) so that row(a) is a
     // piece of a column.  (Eigen's GEMM of the dense F̃ᵀ K F̃ took 2.5 times the instructions on
     // the 64-block 8×8 benchmark: its packing dominates at 36 × 37, and it forms both triangles.)
-    Eigen::Map<Eigen::Matrix<double, S, Eigen::Dynamic>> kron_terms(kron_terms_.data(), dim, nt);
+    Eigen::Map<Eigen::Matrix<Real, S, Eigen::Dynamic>> kron_terms(kron_terms_.data(), dim, nt);
     const int* start = b.svec_start.data();
     const int* rows_of = b.svec_rows.data();
-    const double* values = b.svec_values.data();
+    const Real* values = b.svec_values.data();
     for (Eigen::Index t = 0; t < nt; ++t) {
       auto g = kron_terms.col(t);
       g.setZero();
       for (int e = start[t]; e < start[t + 1]; ++e) g.noalias() += values[e] * kron.col(rows_of[e]);
     }
-    double* const local = local_.data();
+    Real* const local = local_.data();
     const Eigen::Index ld = local_.rows();
     if (!b.svec_by_rows) {
       // Column by column: a dense dot for a dense F̃_c, a gather over its nonzeros otherwise.
@@ -334,8 +334,8 @@ void BlockSchur::begin(const BlockTerms& b, const Mat& W, Mat& work, Mat& produc
           for (Eigen::Index a = 0; a <= c; ++a) local[c + a * ld] = terms.col(c).dot(kron_terms.col(a));
         } else {
           for (Eigen::Index a = 0; a <= c; ++a) {
-            const double* g = kron_terms.col(a).data();
-            double sum = 0;
+            const Real* g = kron_terms.col(a).data();
+            Real sum = 0;
             for (int e = first; e < first + count; ++e) sum += values[e] * g[rows_of[e]];
             local[c + a * ld] = sum;
           }
@@ -365,8 +365,8 @@ Eigen::Map<const Vec> BlockSchur::route_row(std::size_t a) {
       //   weightᵢⱼ · halfₖₗ · (Wᵢₖ Wₗⱼ + Wᵢₗ Wₖⱼ).
       row_.head(later).setZero();
       sum_over_pairs(b, a, row_.data(), [&](std::size_t e) {
-        const double* wi = w.data() + n * ta.row[e];
-        const double* wj = w.data() + n * ta.col[e];
+        const Real* wi = w.data() + n * ta.row[e];
+        const Real* wj = w.data() + n * ta.col[e];
         return std::pair{ta.weight(e), [wi, wj](int k, int l) { return wi[k] * wj[l] + wi[l] * wj[k]; }};
       });
       return;
@@ -403,14 +403,14 @@ Eigen::Map<const Vec> BlockSchur::route_row(std::size_t a) {
       product<N, false, false>(w, work, wfw);  // W Fₐ W (BLAS for large blocks)
       for (std::size_t c = a; c < nt; ++c) {
         const Term& tc = b.terms[c];
-        double s = 0;
+        Real s = 0;
         for (std::size_t f = 0; f < tc.value.size(); ++f) s += tc.weight(f) * wfw(tc.row[f], tc.col[f]);
         row_[static_cast<Eigen::Index>(c - a)] = s;
       }
     } else {
       for (std::size_t c = a; c < nt; ++c) {
         const Term& tc = b.terms[c];
-        double s = 0;  // (W Fₐ W)ₖₗ = W.col(k) · (Fₐ W).col(l)
+        Real s = 0;  // (W Fₐ W)ₖₗ = W.col(k) · (Fₐ W).col(l)
         for (std::size_t f = 0; f < tc.value.size(); ++f) s += tc.weight(f) * w.col(tc.row[f]).dot(work.col(tc.col[f]));
         row_[static_cast<Eigen::Index>(c - a)] = s;
       }
@@ -419,7 +419,7 @@ Eigen::Map<const Vec> BlockSchur::route_row(std::size_t a) {
   return result;
 }
 
-void hkm_schur_row(const BlockTerms& b, std::size_t a, double later_entries, const Mat& zinv, const Mat& y,
+void hkm_schur_row(const BlockTerms& b, std::size_t a, Real later_entries, const Mat& zinv, const Mat& y,
                    Mat& work, Mat& product, Vec& row, std::optional<Term::Route> forced) {
   const std::size_t nt = b.terms.size();
   const Eigen::Index n = b.n;
@@ -427,11 +427,11 @@ void hkm_schur_row(const BlockTerms& b, std::size_t a, double later_entries, con
   if (row.size() < static_cast<Eigen::Index>(nt)) row.resize(static_cast<Eigen::Index>(nt));  // once per solve
   auto out = row.head(static_cast<Eigen::Index>(nt - a));
   out.setZero();
-  const double order = static_cast<double>(n);
-  const double upper = static_cast<double>(ta.value.size());
-  const double pairs = 4 * upper * later_entries;
-  const double rows = 2 * order * upper + order * order + 2 * order * later_entries;
-  const double full = 2 * order * upper + order * order * order + 2 * later_entries;
+  const Real order = static_cast<Real>(n);
+  const Real upper = static_cast<Real>(ta.value.size());
+  const Real pairs = 4 * upper * later_entries;
+  const Real rows = 2 * order * upper + order * order + 2 * order * later_entries;
+  const Real full = 2 * order * upper + order * order * order + 2 * later_entries;
   const Term::Route route = forced ? *forced
                             : (pairs <= rows && pairs <= full) ? Term::Route::pairs
                             : (full < rows)                    ? Term::Route::full
@@ -441,10 +441,10 @@ void hkm_schur_row(const BlockTerms& b, std::size_t a, double later_entries, con
     // both, tr(Fₐ Z⁻¹ F_c Y) = Σ hₐ h_c (Z⁻¹ⱼₖ Yₗᵢ + Z⁻¹ⱼₗ Yₖᵢ + Z⁻¹ᵢₖ Yₗⱼ + Z⁻¹ᵢₗ Yₖⱼ): the four
     // orientations of the two entries (a diagonal entry's two coincide, hence the halves).
     sum_over_pairs(b, a, out.data(), [&](std::size_t e) {
-      const double* zi = zinv.data() + n * ta.row[e];
-      const double* zj = zinv.data() + n * ta.col[e];
-      const double* yi = y.data() + n * ta.row[e];
-      const double* yj = y.data() + n * ta.col[e];
+      const Real* zi = zinv.data() + n * ta.row[e];
+      const Real* zj = zinv.data() + n * ta.col[e];
+      const Real* yi = y.data() + n * ta.row[e];
+      const Real* yj = y.data() + n * ta.col[e];
       return std::pair{ta.half[e], [zi, zj, yi, yj](int k, int l) {
                          return zj[k] * yi[l] + zj[l] * yi[k] + zi[k] * yj[l] + zi[l] * yj[k];
                        }};
@@ -469,14 +469,14 @@ void hkm_schur_row(const BlockTerms& b, std::size_t a, double later_entries, con
   product = work.transpose();
   for (std::size_t c = a; c < nt; ++c) {
     const Term& tc = b.terms[c];
-    double s = 0;
+    Real s = 0;
     for (std::size_t f = 0; f < tc.value.size(); ++f) {
       const int k = tc.row[f], l = tc.col[f];
-      const double kl = product.col(k).dot(y.col(l));
+      const Real kl = product.col(k).dot(y.col(l));
       s += tc.value[f] * (k == l ? kl : kl + product.col(l).dot(y.col(k)));
     }
     out[static_cast<Eigen::Index>(c - a)] = s;
   }
 }
 
-}  // namespace trailercert::sdp::detail
+TRAILERCERT_SDP_DETAIL_END

@@ -5,16 +5,18 @@
 // wrong M well enough that a wrong route can pass every small solver test.
 #pragma once
 
+#include "real.hpp"
+
 #include <cstddef>
 #include <optional>
 #include <vector>
 
 #include <Eigen/Dense>
 
-namespace trailercert::sdp::detail {
+TRAILERCERT_SDP_DETAIL_BEGIN
 
-using Mat = Eigen::MatrixXd;
-using Vec = Eigen::VectorXd;
+using Mat = RealMatrix;
+using Vec = RealVector;
 
 // One Fᵢ restricted to one PSD block: its upper triangle, one entry per pair row ≤ col.  The
 // Schur routes use ⟨F, P⟩ = Σ weight·Pᵢⱼ for a symmetric P (weight: the value, twice off the
@@ -23,21 +25,21 @@ using Vec = Eigen::VectorXd;
 struct Term {
   int var = 0;  // 0..m-1, or m for F₀
   std::vector<int> row, col;
-  std::vector<double> value, half;  // half: the value, halved on the diagonal
+  std::vector<Real> value, half;  // half: the value, halved on the diagonal
   int nonzeros = 0;  // in both triangles
   enum class Route { full, rows, pairs } route = Route::pairs;  // how its Schur row is formed
   std::vector<int> positions;  // where (var, later term's var) adds to the Schur system (Solver::setup)
 
   // Appends the entry (row, col) = (col, row) = value; row ≤ col, each pair at most once.
-  void add_entry(int row, int col, double value);
-  double weight(std::size_t e) const { return row[e] == col[e] ? value[e] : 2.0 * value[e]; }
+  void add_entry(int row, int col, Real value);
+  Real weight(std::size_t e) const { return row[e] == col[e] ? value[e] : 2.0 * value[e]; }
 };
 
 // ⟨F, M⟩, both triangles of M read (M need not be symmetric).
-double dot_term(const Term& t, const Mat& M);
+Real dot_term(const Term& t, const Mat& M);
 
 // M += scale·F, both triangles.
-void add_term(const Term& t, double scale, Mat& M);
+void add_term(const Term& t, Real scale, Mat& M);
 
 // svec index of (i, j), i ≥ j, in an n×n block: the lower triangle column by column.
 inline int svec_index(int n, int i, int j) { return j * n - j * (j - 1) / 2 + (i - j); }
@@ -57,7 +59,7 @@ struct BlockTerms {
   // svec_rows/svec_values[svec_start[t] .. svec_start[t + 1]).  The Schur products take K F̃ by
   // these (the Lyapunov LMIs' terms fill 15 of the 36 svec entries of an 8×8 block).
   std::vector<int> svec_start, svec_rows;
-  std::vector<double> svec_values;
+  std::vector<Real> svec_values;
   bool svec_by_rows = false;  // how BlockSchur::begin sums the entries of F̃ᵀ K F̃ (use_svec)
   Vec svec_work;  // svec(M) in dots, F̃ c in add where the svec length is not fixed (with_svec_rows)
   Vec term_values, term_coefs;  // per term: ⟨F_t, M⟩ of dots, the coefficients of add
@@ -133,20 +135,20 @@ class BlockSchur {
 // read at the later terms' entries).  later_entries: the upper entries of terms a, …, last.
 // row: the result (c = a, …) in its first entries, sized once to the terms; work, product: n×n scratch.  forced: a route for every term (the
 // tests).
-void hkm_schur_row(const BlockTerms& b, std::size_t a, double later_entries, const Mat& zinv, const Mat& y,
+void hkm_schur_row(const BlockTerms& b, std::size_t a, Real later_entries, const Mat& zinv, const Mat& y,
                    Mat& work, Mat& product, Vec& row, std::optional<Term::Route> forced = std::nullopt);
 
 // sink(a, c, ⟨F_a, Z⁻¹ F_c Y⟩) for every a ≤ c.
 template <class Sink>
 void assemble_hkm(const BlockTerms& b, const Mat& zinv, const Mat& y, Mat& work, Mat& product, Vec& row,
                   Sink&& sink, std::optional<Term::Route> forced = std::nullopt) {
-  double later = 0;  // upper entries of the terms a, …, last
-  for (const Term& t : b.terms) later += static_cast<double>(t.value.size());
+  Real later = 0;  // upper entries of the terms a, …, last
+  for (const Term& t : b.terms) later += static_cast<Real>(t.value.size());
   for (std::size_t a = 0; a < b.terms.size(); ++a) {
     hkm_schur_row(b, a, later, zinv, y, work, product, row, forced);
     for (std::size_t c = a; c < b.terms.size(); ++c) sink(a, c, row[static_cast<Eigen::Index>(c - a)]);
-    later -= static_cast<double>(b.terms[a].value.size());
+    later -= static_cast<Real>(b.terms[a].value.size());
   }
 }
 
-}  // namespace trailercert::sdp::detail
+TRAILERCERT_SDP_DETAIL_END

@@ -32,7 +32,7 @@ void dsyevd_(const char* jobz, const char* uplo, const int* n, double* a, const 
              std::size_t uplo_len);
 }
 
-namespace trailercert::sdp::detail {
+TRAILERCERT_SDP_DETAIL_BEGIN
 
 namespace {
 
@@ -222,4 +222,4 @@ bool symmetric_eigenvalues(ConstMatRef a, Eigen::VectorXd& values) {
   return syevd('N', a, values, scratch);
 }
 
-}  // namespace trailercert::sdp::detail
+TRAILERCERT_SDP_DETAIL_END

@@ -6,12 +6,19 @@
 #include <limits>
 #include <stdexcept>
 
+#ifndef TRAILERCERT_SDP_EXTENDED
 #include <cholmod.h>
+#endif
 
 #include "dense_lapack.hpp"
 
-namespace trailercert::sdp::detail {
+TRAILERCERT_SDP_DETAIL_BEGIN
 
+// CHOLMOD is double only: the extended-precision build (real.hpp) factors every Schur
+// complement densely, and its SchurSystem has no sparse path.
+#ifdef TRAILERCERT_SDP_EXTENDED
+struct SchurSystem::Cholmod {};
+#else
 struct SchurSystem::Cholmod {
   cholmod_common common{};
   cholmod_sparse* matrix = nullptr;
@@ -28,11 +35,12 @@ struct SchurSystem::Cholmod {
     cholmod_finish(&common);
   }
 };
+#endif
 
 SchurSystem::SchurSystem(int m, bool sparse, const std::vector<std::pair<int, int>>& pattern)
-    : m_(m), sparse_(sparse && m > 0), shared_storage_(!sparse_ && m >= kLapackSchurOrder) {
+    : m_(m), sparse_(kSystemLibraries && sparse && m > 0), shared_storage_(!sparse_ && m >= kLapackSchurOrder) {
   if (!sparse_) {
-    dense_ = Eigen::MatrixXd::Zero(m, m);
+    dense_ = RealMatrix::Zero(m, m);
     return;
   }
   // Column-major upper triangle with every diagonal entry present (for regularization).
@@ -50,7 +58,7 @@ SchurSystem::SchurSystem(int m, bool sparse, const std::vector<std::pair<int, in
   }
   for (int j = 0; j < m; ++j) colptr_[j + 1] += colptr_[j];
   values_.assign(rowind_.size(), 0.0);
-
+#ifndef TRAILERCERT_SDP_EXTENDED
   cholmod_ = std::make_unique<Cholmod>();
   auto& c = cholmod_->common;
   cholmod_->matrix = cholmod_allocate_sparse(m, m, rowind_.size(), 1, 1, 1, CHOLMOD_REAL, &c);
@@ -59,6 +67,7 @@ SchurSystem::SchurSystem(int m, bool sparse, const std::vector<std::pair<int, in
   std::memcpy(cholmod_->matrix->i, rowind_.data(), rowind_.size() * sizeof(int));
   cholmod_->factor = cholmod_analyze(cholmod_->matrix, &c);
   if (!cholmod_->factor) throw std::runtime_error("CHOLMOD could not analyze the Schur complement pattern");
+#endif
 }
 
 SchurSystem::~SchurSystem() = default;
@@ -86,7 +95,7 @@ bool SchurSystem::factor() {
   if (m_ == 0) return true;
   // Symmetric diagonal equilibration: factor D^{-1/2} M D^{-1/2}, whose unit diagonal removes
   // the ill-conditioning that comes only from the scale of the rows (large near the optimum).
-  Eigen::VectorXd diag(m_);
+  RealVector diag(m_);
   if (!sparse_) {
     // Eigen's LLT reads M whole; with shared storage the lower triangle is the factor's.
     if (!shared_storage_)
@@ -100,27 +109,29 @@ bool SchurSystem::factor() {
     other_diagonal_ = diag;
     factor_diagonal_in_place_ = true;
   }
-  const double largest = diag.cwiseAbs().maxCoeff();
-  for (int i = 0; i < m_; ++i) diag[i] = diag[i] > 1e-300 * std::max(largest, 1e-300) ? diag[i] : std::max(largest, 1.0);
+  const Real largest = diag.cwiseAbs().maxCoeff();
+  for (int i = 0; i < m_; ++i) diag[i] = diag[i] > 1e-300 * std::max<Real>(largest, 1e-300) ? diag[i] : std::max<Real>(largest, 1.0);
   equilibration_ = diag.cwiseSqrt().cwiseInverse();
   const auto d = equilibration_.asDiagonal();
   // Try unregularized first, then δ = 1e-15, 1e-13, ... (relative to the unit diagonal).
-  for (double delta = 0.0; delta <= 1e-3; delta = (delta == 0.0 ? 1e-15 : delta * 100.0)) {
+  for (Real delta = 0.0; delta <= 1e-3; delta = (delta == 0.0 ? 1e-15 : delta * 100.0)) {
     regularization_ = delta;
     if (shared_storage_) {
       // The equilibrated lower triangle, formed from M's upper one for each δ (dpotrf
       // overwrites the lower triangle and the diagonal, never the strict upper triangle).
-      const Eigen::VectorXd& e = equilibration_;
+      const RealVector& e = equilibration_;
       for (int j = 0; j < m_; ++j) {
         dense_(j, j) = e[j] * other_diagonal_[j] * e[j] + delta;
         for (int i = j + 1; i < m_; ++i) dense_(i, j) = e[i] * dense_(j, i) * e[j];
       }
       if (cholesky(dense_)) return true;
     } else if (!sparse_) {
-      llt_.compute(d * dense_ * d + delta * Eigen::MatrixXd::Identity(m_, m_));
+      llt_.compute(d * dense_ * d + delta * RealMatrix::Identity(m_, m_));
       if (llt_.info() == Eigen::Success) return true;
-    } else {
-      auto* x = static_cast<double*>(cholmod_->matrix->x);
+    }
+#ifndef TRAILERCERT_SDP_EXTENDED
+    else {
+      auto* x = static_cast<Real*>(cholmod_->matrix->x);
       for (int j = 0; j < m_; ++j)
         for (int k = colptr_[j]; k < colptr_[j + 1]; ++k) {
           const int i = rowind_[static_cast<std::size_t>(k)];
@@ -132,6 +143,7 @@ bool SchurSystem::factor() {
           positive_pivots())
         return true;
     }
+#endif
   }
   return false;  // (with shared storage M's diagonal is in other_diagonal_, as after a success)
 }
@@ -146,16 +158,20 @@ void SchurSystem::use_diagonal(bool of_factor) const {
 // A simplicial LDLᵀ factorization (CHOLMOD's choice for very sparse factors) accepts negative
 // pivots without complaint; M must be positive definite, so D is checked here.
 bool SchurSystem::positive_pivots() const {
+#ifdef TRAILERCERT_SDP_EXTENDED
+  return true;  // no sparse path
+#else
   const cholmod_factor* f = cholmod_->factor;
   if (f->is_super || f->is_ll) return true;  // LLᵀ: a non-positive pivot already set `minor`
   const auto* p = static_cast<const int*>(f->p);
-  const auto* x = static_cast<const double*>(f->x);
+  const auto* x = static_cast<const Real*>(f->x);
   for (int j = 0; j < m_; ++j)
     if (!(x[p[j]] > 0.0)) return false;  // the diagonal is stored first in each column
   return true;
+#endif
 }
 
-void SchurSystem::multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
+void SchurSystem::multiply(const RealVector& x, RealVector& y) const {
   if (!sparse_) {
     if (shared_storage_) {  // on the BLAS as the factor: dsymv 7.8 µs against Eigen's 20 µs (m = 229)
       use_diagonal(false);
@@ -169,13 +185,13 @@ void SchurSystem::multiply(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
   for (int j = 0; j < m_; ++j)
     for (int k = colptr_[j]; k < colptr_[j + 1]; ++k) {
       const int i = rowind_[static_cast<std::size_t>(k)];
-      const double v = values_[static_cast<std::size_t>(k)];
+      const Real v = values_[static_cast<std::size_t>(k)];
       y[j] += v * x[i];
       if (i != j) y[i] += v * x[j];
     }
 }
 
-void SchurSystem::solve_once(Eigen::VectorXd& b) const {
+void SchurSystem::solve_once(RealVector& b) const {
   b = b.cwiseProduct(equilibration_);
   if (!sparse_) {
     if (shared_storage_) {
@@ -187,35 +203,37 @@ void SchurSystem::solve_once(Eigen::VectorXd& b) const {
     b = b.cwiseProduct(equilibration_);
     return;
   }
+#ifndef TRAILERCERT_SDP_EXTENDED
   auto& c = cholmod_->common;
   cholmod_dense* rhs = cholmod_allocate_dense(m_, 1, m_, CHOLMOD_REAL, &c);
-  std::copy(b.data(), b.data() + m_, static_cast<double*>(rhs->x));
+  std::copy(b.data(), b.data() + m_, static_cast<Real*>(rhs->x));
   cholmod_dense* sol = cholmod_solve(CHOLMOD_A, cholmod_->factor, rhs, &c);
-  if (sol) std::copy(static_cast<double*>(sol->x), static_cast<double*>(sol->x) + m_, b.data());
-  else b.setConstant(std::numeric_limits<double>::quiet_NaN());
+  if (sol) std::copy(static_cast<Real*>(sol->x), static_cast<Real*>(sol->x) + m_, b.data());
+  else b.setConstant(std::numeric_limits<Real>::quiet_NaN());
   b = b.cwiseProduct(equilibration_);
   cholmod_free_dense(&rhs, &c);
   if (sol) cholmod_free_dense(&sol, &c);
+#endif
 }
 
-void SchurSystem::solve(Eigen::VectorXd& b) const {
+void SchurSystem::solve(RealVector& b) const {
   if (m_ == 0) return;
-  const Eigen::VectorXd rhs = b;
+  const RealVector rhs = b;
   solve_once(b);
   // Iterative refinement against the unregularized matrix; a correction is kept only when it
   // reduces the residual.
-  Eigen::VectorXd product(m_), candidate(m_);
+  RealVector product(m_), candidate(m_);
   multiply(b, product);
-  Eigen::VectorXd residual = rhs - product;
-  double norm = residual.lpNorm<Eigen::Infinity>();
-  const double floor = 1e-16 * rhs.lpNorm<Eigen::Infinity>();
+  RealVector residual = rhs - product;
+  Real norm = residual.lpNorm<Eigen::Infinity>();
+  const Real floor = 1e-16 * rhs.lpNorm<Eigen::Infinity>();
   for (int k = 0; k < 8 && norm > floor; ++k) {
     solve_once(residual);
     if (!residual.allFinite()) break;
     candidate = b + residual;
     multiply(candidate, product);
-    Eigen::VectorXd next = rhs - product;
-    const double next_norm = next.lpNorm<Eigen::Infinity>();
+    RealVector next = rhs - product;
+    const Real next_norm = next.lpNorm<Eigen::Infinity>();
     if (!(next_norm < norm)) break;
     b = candidate;
     residual = std::move(next);
@@ -223,4 +241,4 @@ void SchurSystem::solve(Eigen::VectorXd& b) const {
   }
 }
 
-}  // namespace trailercert::sdp::detail
+TRAILERCERT_SDP_DETAIL_END

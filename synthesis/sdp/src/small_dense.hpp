@@ -5,25 +5,27 @@
 // times more on these sizes.
 #pragma once
 
+#include "real.hpp"
+
 #include <Eigen/Dense>
 #include <cmath>
 
-namespace trailercert::sdp::detail {
+TRAILERCERT_SDP_DETAIL_BEGIN
 
 // The lower Cholesky factor L (upper triangle zero) of a small symmetric A, its lower triangle
 // read: false unless every pivot is positive, so a NaN fails (Eigen::LLT tests pivot <= 0 and
 // lets a NaN through).
 template <int N, class AM>
-bool small_cholesky(const AM& A, Eigen::Matrix<double, N, N>& L) {
+bool small_cholesky(const AM& A, Eigen::Matrix<Real, N, N>& L) {
   L.setZero();
   for (int j = 0; j < N; ++j) {
-    double pivot = A(j, j);
+    Real pivot = A(j, j);
     for (int k = 0; k < j; ++k) pivot -= L(j, k) * L(j, k);
     if (!(pivot > 0)) return false;
-    const double ljj = std::sqrt(pivot);
+    const Real ljj = std::sqrt(pivot);
     L(j, j) = ljj;
     for (int i = j + 1; i < N; ++i) {
-      double s = A(i, j);
+      Real s = A(i, j);
       for (int k = 0; k < j; ++k) s -= L(i, k) * L(j, k);
       L(i, j) = s / ljj;
     }
@@ -34,27 +36,27 @@ bool small_cholesky(const AM& A, Eigen::Matrix<double, N, N>& L) {
 // The smallest eigenvalue of a small symmetric A by cyclic Jacobi rotations, eigenvalues only
 // (accurate to a few ulps of ‖A‖, as the QR algorithm; plain loops, cheap to compile for each size).
 template <int N>
-double jacobi_min_eigenvalue(Eigen::Matrix<double, N, N> A) {
+Real jacobi_min_eigenvalue(Eigen::Matrix<Real, N, N> A) {
   for (int sweep = 0; sweep < 50; ++sweep) {
     bool rotated = false;
     for (int p = 0; p < N - 1; ++p)
       for (int q = p + 1; q < N; ++q) {
         // Skip a pair whose off-diagonal entry no longer changes either diagonal entry in
         // floating point (the Numerical Recipes test): the sweeps stop once every pair is skipped.
-        const double apq = A(p, q), g = 100.0 * std::fabs(apq);
-        const double app = std::fabs(A(p, p)), aqq = std::fabs(A(q, q));
+        const Real apq = A(p, q), g = 100.0 * std::fabs(apq);
+        const Real app = std::fabs(A(p, p)), aqq = std::fabs(A(q, q));
         if (apq == 0.0 || (app + g == app && aqq + g == aqq)) continue;
         rotated = true;
-        const double theta = (A(q, q) - A(p, p)) / (2.0 * apq);
-        const double t = (theta >= 0 ? 1.0 : -1.0) / (std::fabs(theta) + std::sqrt(theta * theta + 1.0));
-        const double c = 1.0 / std::sqrt(t * t + 1.0), s = t * c;
+        const Real theta = (A(q, q) - A(p, p)) / (2.0 * apq);
+        const Real t = (theta >= 0 ? 1.0 : -1.0) / (std::fabs(theta) + std::sqrt(theta * theta + 1.0));
+        const Real c = 1.0 / std::sqrt(t * t + 1.0), s = t * c;
         for (int k = 0; k < N; ++k) {  // A J
-          const double akp = A(k, p), akq = A(k, q);
+          const Real akp = A(k, p), akq = A(k, q);
           A(k, p) = c * akp - s * akq;
           A(k, q) = s * akp + c * akq;
         }
         for (int k = 0; k < N; ++k) {  // Jᵀ (A J)
-          const double apk = A(p, k), aqk = A(q, k);
+          const Real apk = A(p, k), aqk = A(q, k);
           A(p, k) = c * apk - s * aqk;
           A(q, k) = s * apk + c * aqk;
         }
@@ -70,25 +72,25 @@ double jacobi_min_eigenvalue(Eigen::Matrix<double, N, N> A) {
 // only, which keeps the small singular values to high relative accuracy (Demmel–Veselić) at a
 // fraction of the two-sided JacobiSVD's cost for 2×2..8×8 — the NT scaling of every small block.
 template <int N>
-void one_sided_jacobi_svd(Eigen::Matrix<double, N, N>& B, Eigen::Matrix<double, N, N>& V,
-                          Eigen::Matrix<double, N, 1>& sigma) {
+void one_sided_jacobi_svd(Eigen::Matrix<Real, N, N>& B, Eigen::Matrix<Real, N, N>& V,
+                          Eigen::Matrix<Real, N, 1>& sigma) {
   V.setIdentity();
   for (int sweep = 0; sweep < 40; ++sweep) {
     bool rotated = false;
     for (int p = 0; p < N - 1; ++p)
       for (int q = p + 1; q < N; ++q) {
-        const double alpha = B.col(p).squaredNorm(), beta = B.col(q).squaredNorm();
-        const double gamma = B.col(p).dot(B.col(q));
+        const Real alpha = B.col(p).squaredNorm(), beta = B.col(q).squaredNorm();
+        const Real gamma = B.col(p).dot(B.col(q));
         if (!(std::fabs(gamma) > 1e-15 * std::sqrt(alpha * beta))) continue;
         rotated = true;
-        const double zeta = (beta - alpha) / (2.0 * gamma);
-        const double t = (zeta >= 0 ? 1.0 : -1.0) / (std::fabs(zeta) + std::sqrt(1.0 + zeta * zeta));
-        const double c = 1.0 / std::sqrt(1.0 + t * t), s = c * t;
+        const Real zeta = (beta - alpha) / (2.0 * gamma);
+        const Real t = (zeta >= 0 ? 1.0 : -1.0) / (std::fabs(zeta) + std::sqrt(1.0 + zeta * zeta));
+        const Real c = 1.0 / std::sqrt(1.0 + t * t), s = c * t;
         for (int i = 0; i < N; ++i) {
-          const double bp = B(i, p), bq = B(i, q);
+          const Real bp = B(i, p), bq = B(i, q);
           B(i, p) = c * bp - s * bq;
           B(i, q) = s * bp + c * bq;
-          const double vp = V(i, p), vq = V(i, q);
+          const Real vp = V(i, p), vq = V(i, q);
           V(i, p) = c * vp - s * vq;
           V(i, q) = s * vp + c * vq;
         }
@@ -98,4 +100,4 @@ void one_sided_jacobi_svd(Eigen::Matrix<double, N, N>& B, Eigen::Matrix<double, 
   sigma = B.colwise().norm().transpose();
 }
 
-}  // namespace trailercert::sdp::detail
+TRAILERCERT_SDP_DETAIL_END

@@ -28,7 +28,10 @@
 namespace trailercert::sdp {
 
 using detail::Mat;
+using detail::Real;
 using detail::Vec;
+
+#ifndef TRAILERCERT_SDP_EXTENDED  // the public API's own functions, once
 
 std::string to_string(Status status) {
   switch (status) {
@@ -70,6 +73,10 @@ bool Settings::IsValid(std::string* reason) const {
   if (!(sparse_density_threshold >= 0 && sparse_density_threshold <= 1))
     return fail("sparse_density_threshold = " + num(sparse_density_threshold) + " must be in [0, 1]");
   if (hkm_order < 0) return fail("hkm_order = " + std::to_string(hkm_order) + " must be >= 0 (0: none)");
+  if (precision != Precision::automatic && precision != Precision::standard && precision != Precision::extended)
+    return fail("precision = " + std::to_string(static_cast<int>(precision)) + " must be automatic, standard or extended");
+  if (!(extended_max_work >= 0) || !std::isfinite(extended_max_work))
+    return fail("extended_max_work = " + num(extended_max_work) + " must be finite and >= 0");
   if (verbosity < 0) return fail("verbosity = " + std::to_string(verbosity) + " must be >= 0");
   return true;
 }
@@ -85,38 +92,40 @@ std::string Info::FullReport() const {
   s << std::defaultfloat << std::setprecision(4) << "\n  iterations        " << iterations << "\n"
     << "  seconds           " << seconds << " (Schur " << schur_seconds << ", factor " << factor_seconds
     << ", steps " << step_seconds << ")\n"
-    << "  Schur complement  " << (sparse_schur ? "sparse (CHOLMOD)" : "dense (Cholesky)") << "\n";
+    << "  Schur complement  " << (sparse_schur ? "sparse (CHOLMOD)" : "dense (Cholesky)") << "\n"
+    << "  precision         " << (extended_precision ? "extended (long double)" : "double") << "\n";
   return s.str();
 }
+#endif
 
 namespace {
 
 // dimacs_errors without the checks of its arguments, for a problem that solve() has validated
 // and an iterate of the problem's shape (validating again costs a sort of every entry).
-std::array<double, 6> dimacs_errors_of_valid(const Problem& problem, const Vec& x, const std::vector<Mat>& Z,
+std::array<Real, 6> dimacs_errors_of_valid(const Problem& problem, const Vec& x, const std::vector<Mat>& Z,
                                              const std::vector<Mat>& Y) {
   const int m = problem.num_variables;
   const std::size_t nb = problem.blocks.size();
-  const double c_norm = m > 0 ? problem.c.lpNorm<Eigen::Infinity>() : 0.0;
-  double f0_norm = 0;
+  const Real c_norm = m > 0 ? problem.c.lpNorm<Eigen::Infinity>() : 0.0;
+  Real f0_norm = 0;
   Vec ay = -problem.c;
   std::vector<Mat> rd(nb);
   for (std::size_t k = 0; k < nb; ++k) rd[k] = -Z[k];
-  double f0y = 0;
+  Real f0y = 0;
   for (const Entry& e : problem.entries) {
     const auto k = static_cast<std::size_t>(e.block);
-    const double yv = (e.row == e.col ? 1.0 : 2.0) * e.value * Y[k](e.row, e.col);
-    const double coeff = e.matrix == 0 ? -1.0 : x[e.matrix - 1];
+    const Real yv = (e.row == e.col ? 1.0 : 2.0) * e.value * Y[k](e.row, e.col);
+    const Real coeff = e.matrix == 0 ? -1.0 : x[e.matrix - 1];
     rd[k](e.row, e.col) += coeff * e.value;
     if (e.row != e.col) rd[k](e.col, e.row) += coeff * e.value;
     if (e.matrix == 0) {
       f0y += yv;
-      f0_norm = std::max(f0_norm, std::fabs(e.value));
+      f0_norm = std::max<Real>(f0_norm, std::fabs(e.value));
     } else {
       ay[e.matrix - 1] += yv;
     }
   }
-  double rd2 = 0, yz = 0, ymin = 0, zmin = 0;
+  Real rd2 = 0, yz = 0, ymin = 0, zmin = 0;
   for (std::size_t k = 0; k < nb; ++k) {
     rd2 += rd[k].squaredNorm();
     yz += (Y[k].array() * Z[k].array()).sum();
@@ -132,10 +141,27 @@ std::array<double, 6> dimacs_errors_of_valid(const Problem& problem, const Vec& 
     ymin = std::min(ymin, lmin(Y[k]));
     zmin = std::min(zmin, lmin(Z[k]));
   }
-  const double cx = m > 0 ? problem.c.dot(x) : 0.0;
-  const double denom = 1 + std::fabs(cx) + std::fabs(f0y);
-  return {ay.norm() / (1 + c_norm), std::max(0.0, -ymin) / (1 + c_norm) + 0.0, std::sqrt(rd2) / (1 + f0_norm),
-          std::max(0.0, -zmin) / (1 + f0_norm) + 0.0, (cx - f0y) / denom, yz / denom};
+  const Real cx = m > 0 ? problem.c.dot(x) : 0.0;
+  const Real denom = 1 + std::fabs(cx) + std::fabs(f0y);
+  return {ay.norm() / (1 + c_norm), std::max<Real>(0.0, -ymin) / (1 + c_norm) + 0.0, std::sqrt(rd2) / (1 + f0_norm),
+          std::max<Real>(0.0, -zmin) / (1 + f0_norm) + 0.0, (cx - f0y) / denom, yz / denom};
+}
+
+// The DIMACS errors of a result's (double) solution: in the double build exactly as above; the
+// extended build evaluates the rounded solution in extended precision (so its errors are those of
+// what is returned, not of the iterate before rounding).
+std::array<double, 6> dimacs_of_result(const Problem& problem, const Solution& sol) {
+#ifndef TRAILERCERT_SDP_EXTENDED
+  const std::array<Real, 6> e = dimacs_errors_of_valid(problem, sol.x, sol.Z, sol.Y);  // solve() validated the problem
+#else
+  std::vector<Mat> Z, Y;
+  for (const auto& z : sol.Z) Z.push_back(z.cast<Real>());
+  for (const auto& y : sol.Y) Y.push_back(y.cast<Real>());
+  const std::array<Real, 6> e = dimacs_errors_of_valid(problem, sol.x.cast<Real>(), Z, Y);
+#endif
+  std::array<double, 6> out;
+  for (std::size_t i = 0; i < 6; ++i) out[i] = static_cast<double>(e[i]);
+  return out;
 }
 
 using Clock = std::chrono::steady_clock;
@@ -174,7 +200,7 @@ void hkm_operator(PsdBlock& b, const Mat& x, Mat& out) { symmetric_triple_produc
 // The LP block: row l of every Fᵢ that touches it.
 struct LpBlock {
   int n = 0;
-  std::vector<std::vector<std::pair<int, double>>> rows;  // per index: (var ascending, value)
+  std::vector<std::vector<std::pair<int, Real>>> rows;  // per index: (var ascending, value)
   std::vector<std::vector<int>> positions;
   Vec y, z, rd, dyt, dzt, dy, dz, g, r, lambda, yp, zp, corr, saved_dy, saved_dz, sum_dy, sum_dz;
 };
@@ -182,8 +208,8 @@ struct LpBlock {
 // Largest α with L Lᵀ + α Δ ⪰ 0, from the eigenvalues of L⁻¹ Δ L⁻ᵀ (∞ when Δ ⪰ 0).  The
 // Cholesky factor of the iterate itself is used, not the scaled point, so that the step is exact
 // even when the scaling matrix is ill-conditioned.
-double max_step_psd(const Mat& L, const Mat& delta) {
-  const double lmin = with_size(L.rows(), [&](auto size) {
+Real max_step_psd(const Mat& L, const Mat& delta) {
+  const Real lmin = with_size(L.rows(), [&](auto size) {
     constexpr int N = decltype(size)::value;
     using M = std::conditional_t<N == Eigen::Dynamic, Mat, Fixed<N>>;
     const auto l = view<N>(L);
@@ -192,7 +218,7 @@ double max_step_psd(const Mat& L, const Mat& delta) {
     if constexpr (N == 1) {
       return work(0, 0);
     } else if constexpr (N == 2) {
-      const double a = work(0, 0), b = 0.5 * (work(1, 0) + work(0, 1)), d = work(1, 1);
+      const Real a = work(0, 0), b = 0.5 * (work(1, 0) + work(0, 1)), d = work(1, 1);
       return 0.5 * (a + d) - std::sqrt(0.25 * (a - d) * (a - d) + b * b);
     } else if constexpr (N == Eigen::Dynamic) {
       Eigen::SelfAdjointEigenSolver<M> es(work, Eigen::EigenvaluesOnly);
@@ -201,7 +227,7 @@ double max_step_psd(const Mat& L, const Mat& delta) {
       return detail::jacobi_min_eigenvalue<N>(0.5 * (work + work.transpose()));
     }
   });
-  return lmin < 0 ? -1.0 / lmin : std::numeric_limits<double>::infinity();
+  return lmin < 0 ? -1.0 / lmin : std::numeric_limits<Real>::infinity();
 }
 
 // λmin(L⁻¹ΔL⁻ᵀ) of a large block, estimated from below by Lanczos with full
@@ -210,15 +236,15 @@ double max_step_psd(const Mat& L, const Mat& delta) {
 // smallest Ritz value θ minus its residual |βₖ sₖ|, which is below λmin once θ approximates it;
 // the step is confirmed by Cholesky anyway, so a miss costs a shorter step, never a wrong one.
 // Only λ below −1/cap matter (larger steps are never taken), which sets the accuracy needed.
-double lanczos_min_eigenvalue(const Mat& L, const Mat& delta, double cap) {
+Real lanczos_min_eigenvalue(const Mat& L, const Mat& delta, Real cap) {
   const Eigen::Index n = L.rows();
   const Eigen::Index kmax = std::min<Eigen::Index>(n, 80);
   Mat V(n, kmax + 1);
   Vec diag(kmax), sub(kmax), w(n), h(kmax);
-  for (Eigen::Index i = 0; i < n; ++i) V(i, 0) = 1.0 + 0.5 * std::sin(1.0 + 7.0 * double(i));  // deterministic
+  for (Eigen::Index i = 0; i < n; ++i) V(i, 0) = 1.0 + 0.5 * std::sin(1.0 + 7.0 * Real(i));  // deterministic
   V.col(0).normalize();
   const auto lower = L.triangularView<Eigen::Lower>();
-  const double relevant = 1.0 / cap;
+  const Real relevant = 1.0 / cap;
   Eigen::SelfAdjointEigenSolver<Mat> ritz;
   for (Eigen::Index k = 0; k < kmax; ++k) {
     w = lower.transpose().solve(V.col(k));
@@ -234,8 +260,8 @@ double lanczos_min_eigenvalue(const Mat& L, const Mat& delta, double cap) {
     const bool last = invariant || k + 1 == kmax;
     if (last || (k >= 9 && k % 5 == 4)) {
       ritz.computeFromTridiagonal(diag.head(k + 1), sub.head(k), Eigen::ComputeEigenvectors);
-      const double theta = ritz.eigenvalues()[0];
-      const double residual = invariant ? 0.0 : std::fabs(sub[k] * ritz.eigenvectors()(k, 0));
+      const Real theta = ritz.eigenvalues()[0];
+      const Real residual = invariant ? 0.0 : std::fabs(sub[k] * ritz.eigenvectors()(k, 0));
       // 1e-3: a step overestimated by 1 % would use up the whole fraction-to-boundary margin.
       if (last || residual <= 1e-3 * std::max(std::fabs(theta), relevant)) return theta - residual;
     }
@@ -251,7 +277,7 @@ constexpr int kStallIterations = 5;
 
 // The largest normalized error at which a direction that has lost its digits starts the end
 // game (run()); above it, the iterate is too far from the optimum for a frozen τ.
-constexpr double kLostDirectionEndGame = 1e-3;
+constexpr Real kLostDirectionEndGame = 1e-3;
 
 // Variables from which the automatic choice considers the sparse Schur factorization (Settings).
 constexpr int kSparseSchurVariables = 200;
@@ -261,10 +287,10 @@ constexpr int kSparseSchurVariables = 200;
 // λmin(L⁻¹ΔL⁻ᵀ) — exactly for blocks up to kLanczosSize, by Lanczos above.
 // Above this size Lanczos (~160n² per step length) is cheaper than the exact eigenvalues (~4n³).
 constexpr Eigen::Index kLanczosSize = 64;
-double psd_step(const Mat& M, const Mat& L, const Mat& delta, double cap) {
+Real psd_step(const Mat& M, const Mat& L, const Mat& delta, Real cap) {
   const Eigen::Index n = M.rows();
   if (n > kLanczosSize) {
-    const double lmin = lanczos_min_eigenvalue(L, delta, cap);
+    const Real lmin = lanczos_min_eigenvalue(L, delta, cap);
     return lmin < -1.0 / cap ? -1.0 / lmin : cap;
   }
   const bool inside = with_size(n, [&](auto size) {
@@ -280,8 +306,8 @@ double psd_step(const Mat& M, const Mat& L, const Mat& delta, double cap) {
   return inside ? cap : std::min(cap, max_step_psd(L, delta));
 }
 
-double max_step_lp(const Vec& v, const Vec& dv) {
-  double a = std::numeric_limits<double>::infinity();
+Real max_step_lp(const Vec& v, const Vec& dv) {
+  Real a = std::numeric_limits<Real>::infinity();
   for (Eigen::Index i = 0; i < v.size(); ++i)
     if (dv[i] < 0) a = std::min(a, -v[i] / dv[i]);
   return a;
@@ -293,8 +319,8 @@ double max_step_lp(const Vec& v, const Vec& dv) {
 struct EndGameStart {
   Vec x, lpy, lpz;
   std::vector<Mat> Y, Z, Ly, Lz;
-  double tau = 0, kappa = 0;
-  double err = 0;  // its largest error
+  Real tau = 0, kappa = 0;
+  Real err = 0;  // its largest error
 };
 
 class Solver {
@@ -308,20 +334,20 @@ class Solver {
   void residuals();
   void scaling();
   void assemble_schur();
-  void direction(double eta, double rtau, bool scaled_needed);
-  void refine_in_end_game(double eta, double tolerance, bool scaled_needed);
+  void direction(Real eta, Real rtau, bool scaled_needed);
+  void refine_in_end_game(Real eta, Real tolerance, bool scaled_needed);
   void prepare_tau_elimination();
   void timed_solve(Vec& v);
-  void build_direction(const Vec& dx, double dtau, double eta, bool with_g);
-  void first_direction(double eta, double rtau);
+  void build_direction(const Vec& dx, Real dtau, Real eta, bool with_g);
+  void first_direction(Real eta, Real rtau);
   void finish_direction(bool with_g);
-  void direction_products(Vec& ay, double& f0y);
-  double max_step() const;
-  bool take_step(double alpha);
+  void direction_products(Vec& ay, Real& f0y);
+  Real max_step() const;
+  bool take_step(Real alpha);
   void save_direction();
   void restore_direction();
   void symmetrize_direction();
-  void save_best(double err);
+  void save_best(Real err);
   void freeze_tau(const char* why);
   void release_workspace();
   void fill_result(Result& r, Status status, const std::string& message);
@@ -330,7 +356,7 @@ class Solver {
   const Settings& settings_;
   std::ostream* log_;
   int m_ = 0;
-  double nu_ = 0;  // barrier parameter: total order of the cones
+  Real nu_ = 0;  // barrier parameter: total order of the cones
   std::vector<PsdBlock> psd_;
   std::vector<int> block_index_;  // problem block k -> index in psd_ (or -1 for the LP block)
   LpBlock lp_;
@@ -340,22 +366,22 @@ class Solver {
   Vec hkm_row_;  // scratch of the HKM blocks' Schur entries (assemble_hkm)
 
   Vec x_, dx_, rp_, u_, q_, p_, rhs_, saved_dx_;
-  double saved_dtau_ = 0, saved_dkappa_ = 0;
+  Real saved_dtau_ = 0, saved_dkappa_ = 0;
   bool fixed_tau_ = false;  // the end game: τ frozen, κ dropped (see run())
   // Set by direction() outside the end game: after the first of its two corrections the
   // direction still had ‖E1‖∞ > η‖rp‖∞ (run() reads it only before τ is frozen).
   bool dual_direction_lost_ = false;
-  double den_ = 0, tau_ = 1, kappa_ = 1, dtau_ = 0, dkappa_ = 0, rg_ = 0, mu_ = 1, g0_ = 0;
-  double c_norm_ = 0, f0_norm_ = 0;
+  Real den_ = 0, tau_ = 1, kappa_ = 1, dtau_ = 0, dkappa_ = 0, rg_ = 0, mu_ = 1, g0_ = 0;
+  Real c_norm_ = 0, f0_norm_ = 0;
   // Current objectives and errors (normalized by τ).
-  double pobj_ = 0, dobj_ = 0, err1_ = 0, err3_ = 0, err5_ = 0, err6_ = 0, yz_ = 0, f0y_ = 0;
-  double cert_primal_ = std::numeric_limits<double>::infinity(), cert_dual_ = std::numeric_limits<double>::infinity();
+  Real pobj_ = 0, dobj_ = 0, err1_ = 0, err3_ = 0, err5_ = 0, err6_ = 0, yz_ = 0, f0y_ = 0;
+  Real cert_primal_ = std::numeric_limits<Real>::infinity(), cert_dual_ = std::numeric_limits<Real>::infinity();
   // Best iterate seen, by its largest error.
-  double best_err_ = std::numeric_limits<double>::infinity();
+  Real best_err_ = std::numeric_limits<Real>::infinity();
   Vec best_x_;
   std::vector<Mat> best_Y_, best_Z_;
   Vec best_lpy_, best_lpz_;
-  double best_tau_ = 1;
+  Real best_tau_ = 1;
   // The iterate at which τ was frozen, to go back to if the end game stalls (see run()), and
   // whether the end game is barred for the rest of the run after that.
   std::optional<EndGameStart> end_game_start_;
@@ -460,12 +486,12 @@ void Solver::setup() {
   pattern.erase(std::unique(pattern.begin(), pattern.end()), pattern.end());
 
   // Dense or sparse Schur complement.
-  const double full_pairs = 0.5 * double(m_) * double(m_ + 1);
+  const Real full_pairs = 0.5 * Real(m_) * Real(m_ + 1);
   bool sparse = false;
   if (settings_.linear_solver == LinearSolver::sparse)
     sparse = true;
   else if (settings_.linear_solver == LinearSolver::automatic)
-    sparse = m_ >= kSparseSchurVariables && double(pattern.size()) < settings_.sparse_density_threshold * full_pairs;
+    sparse = m_ >= kSparseSchurVariables && Real(pattern.size()) < settings_.sparse_density_threshold * full_pairs;
   schur_ = std::make_unique<detail::SchurSystem>(m_, sparse, pattern);
   sparse_schur_ = schur_->sparse();
   // Where each pair of a block's terms (a, c ≥ a) adds its Schur entry (Term::positions): an
@@ -508,7 +534,7 @@ void Solver::setup() {
   x_ = Vec::Zero(m_);
   c_norm_ = m_ > 0 ? problem_.c.lpNorm<Eigen::Infinity>() : 0.0;
   for (const Entry& e : problem_.entries)
-    if (e.matrix == 0) f0_norm_ = std::max(f0_norm_, std::fabs(e.value));
+    if (e.matrix == 0) f0_norm_ = std::max<Real>(f0_norm_, std::fabs(e.value));
 }
 
 // The starting point of SDPT3 (Toh–Todd–Tütüncü), per block: Y = ξI, Z = ηI with
@@ -523,14 +549,14 @@ void Solver::initial_point() {
     return std::fabs(problem_.c[i]) != std::fabs(problem_.c[j]) ? std::fabs(problem_.c[i]) > std::fabs(problem_.c[j]) : i < j;
   });
   // norms: (var, ‖Fᵢ‖ on the block) for the variables present, sorted by var; var m is F₀.
-  auto start = [&](double n, const std::vector<std::pair<int, double>>& norms) {
-    double xi = std::max(10.0, std::sqrt(n)), eta = xi;
+  auto start = [&](Real n, const std::vector<std::pair<int, Real>>& norms) {
+    Real xi = std::max<Real>(10.0, std::sqrt(n)), eta = xi;
     for (auto [var, f] : norms) {
       if (var < m_) xi = std::max(xi, n * (1 + std::fabs(problem_.c[var])) / (1 + f));
-      eta = std::max(eta, f);
+      eta = std::max<Real>(eta, f);
     }
     for (int var : by_cost) {
-      auto it = std::lower_bound(norms.begin(), norms.end(), std::make_pair(var, -1.0));
+      auto it = std::lower_bound(norms.begin(), norms.end(), std::make_pair(var, Real(-1)));
       if (it == norms.end() || it->first != var) {
         xi = std::max(xi, n * (1 + std::fabs(problem_.c[var])));
         break;
@@ -538,13 +564,13 @@ void Solver::initial_point() {
     }
     return std::make_pair(xi, eta);
   };
-  double sum = 0;
+  Real sum = 0;
   int count = 0;
-  std::vector<std::pair<int, double>> norms;
+  std::vector<std::pair<int, Real>> norms;
   for (auto& b : psd_) {
     norms.clear();
     for (const Term& t : b.terms) {
-      double s2 = 0;
+      Real s2 = 0;
       for (std::size_t e = 0; e < t.value.size(); ++e) s2 += t.weight(e) * t.value[e];  // both triangles
       norms.emplace_back(t.var, std::sqrt(s2));
     }
@@ -559,7 +585,7 @@ void Solver::initial_point() {
     ++count;
   }
   if (lp_.n > 0) {
-    std::vector<std::pair<int, double>> squares;  // (var, Fᵢ(l,l)²) over all LP rows
+    std::vector<std::pair<int, Real>> squares;  // (var, Fᵢ(l,l)²) over all LP rows
     for (const auto& row : lp_.rows)
       for (auto [var, v] : row) squares.emplace_back(var, v * v);
     std::sort(squares.begin(), squares.end());
@@ -584,7 +610,7 @@ void Solver::residuals() {
   rp_ = -problem_.c * tau_;
   f0y_ = 0;
   yz_ = 0;
-  double rd_norm2 = 0;
+  Real rd_norm2 = 0;
   for (auto& b : psd_) {
     b.rd = -b.Z;
     b.dots(b.Y);
@@ -608,25 +634,25 @@ void Solver::residuals() {
     }
   rd_norm2 += lp_.rd.squaredNorm();
   yz_ += lp_.y.dot(lp_.z);
-  const double cx = m_ > 0 ? problem_.c.dot(x_) : 0.0;
+  const Real cx = m_ > 0 ? problem_.c.dot(x_) : 0.0;
   rg_ = f0y_ - cx - kappa_;
   mu_ = (yz_ + tau_ * kappa_) / (nu_ + (fixed_tau_ ? 0.0 : 1.0));
 
   pobj_ = cx / tau_;
   dobj_ = f0y_ / tau_;
-  const double denom = 1 + std::fabs(pobj_) + std::fabs(dobj_);
+  const Real denom = 1 + std::fabs(pobj_) + std::fabs(dobj_);
   err1_ = rp_.norm() / tau_ / (1 + c_norm_);
   err3_ = std::sqrt(rd_norm2) / tau_ / (1 + f0_norm_);
   err5_ = (pobj_ - dobj_) / denom;
   err6_ = yz_ / (tau_ * tau_) / denom;
 
   // Infeasibility certificates (unnormalized by τ): Y/⟨F₀,Y⟩ and x/(−cᵀx).
-  cert_primal_ = std::numeric_limits<double>::infinity();
+  cert_primal_ = std::numeric_limits<Real>::infinity();
   if (f0y_ > 0) cert_primal_ = (rp_ + problem_.c * tau_).norm() / f0y_;
-  cert_dual_ = std::numeric_limits<double>::infinity();
+  cert_dual_ = std::numeric_limits<Real>::infinity();
   if (cx < 0) {
     // Σ xᵢFᵢ = rd + F₀τ + Z with Z ⪰ 0: the certificate's violation is at most ‖rd + F₀τ‖.
-    double v2 = 0;
+    Real v2 = 0;
     for (auto& b : psd_) {
       b.work = b.rd;
       for (const Term& t : b.terms)
@@ -680,7 +706,7 @@ void Solver::scaling() {
         b.lambda[0] = B(0, 0);
         V(0, 0) = 1.0;
       } else if constexpr (N != Eigen::Dynamic) {
-        Eigen::Matrix<double, N, 1> sigma;
+        Eigen::Matrix<Real, N, 1> sigma;
         detail::one_sided_jacobi_svd<N>(B, V, sigma);
         b.lambda = sigma;
       } else if (b.n <= 16) {
@@ -733,7 +759,7 @@ void Solver::assemble_schur() {
   schur_->clear();
   u_ = Vec::Zero(m_ + 1);  // u = A(W F₀ W), u[m] = g₀ = ⟨F₀, W F₀ W⟩
   const bool sparse = schur_->sparse();
-  double* values = sparse ? schur_->values() : nullptr;
+  Real* values = sparse ? schur_->values() : nullptr;
   Mat& dense = schur_->dense();
   for (auto& b : psd_) {
     auto entries = [&](auto&& sink) {
@@ -741,15 +767,15 @@ void Solver::assemble_schur() {
       else block_schur_.assemble(b, b.W, b.work, b.G, sink);
     };
     if (sparse || (!b.terms.empty() && !b.terms.front().positions.empty())) {
-      double* out = sparse ? values : dense.data();
-      entries([&](std::size_t a, std::size_t c, double v) {
+      Real* out = sparse ? values : dense.data();
+      entries([&](std::size_t a, std::size_t c, Real v) {
         const int p = b.terms[a].positions[c - a];
         if (p >= 0) out[p] += v;
         else u_[-1 - p] += v;
       });
       continue;
     }
-    entries([&](std::size_t a, std::size_t c, double v) {
+    entries([&](std::size_t a, std::size_t c, Real v) {
       const int i = b.terms[a].var, j = b.terms[c].var;
       if (i == m_ || j == m_) u_[i == m_ ? j : i] += v;  // u[m] = g₀ when both are F₀
       else dense(std::min(i, j), std::max(i, j)) += v;
@@ -757,11 +783,11 @@ void Solver::assemble_schur() {
   }
   for (std::size_t l = 0; l < lp_.rows.size(); ++l) {
     const auto& row = lp_.rows[l];
-    const double w = lp_.y[static_cast<Eigen::Index>(l)] / lp_.z[static_cast<Eigen::Index>(l)];
+    const Real w = lp_.y[static_cast<Eigen::Index>(l)] / lp_.z[static_cast<Eigen::Index>(l)];
     std::size_t k = 0;
     for (std::size_t a = 0; a < row.size(); ++a)
       for (std::size_t c = a; c < row.size(); ++c, ++k) {
-        const double v = w * row[a].second * row[c].second;
+        const Real v = w * row[a].second * row[c].second;
         const int i = row[a].first, j = row[c].first;
         if (j == m_)
           u_[i] += v;
@@ -782,7 +808,7 @@ void Solver::prepare_tau_elimination() {
   schur_->solve(v);
   schur_->solve(w);
   q_ = v - w;
-  double norm2 = 0;
+  Real norm2 = 0;
   for (auto& b : psd_) {
     b.work.setZero(b.n, b.n);
     b.Qz.setZero(b.n, b.n);
@@ -817,11 +843,11 @@ void Solver::prepare_tau_elimination() {
     });
   }
   for (int l = 0; l < lp_.n; ++l) {
-    double nl = 0;
+    Real nl = 0;
     for (auto [var, val] : lp_.rows[static_cast<std::size_t>(l)]) nl += val * (var < m_ ? -v[var] : 1.0);
     norm2 += nl * nl * lp_.y[l] / lp_.z[l];
   }
-  den_ = norm2 + std::max(0.0, m_ > 0 ? problem_.c.dot(w) : 0.0);
+  den_ = norm2 + std::max<Real>(0.0, m_ > 0 ? problem_.c.dot(w) : 0.0);
 }
 
 // v ← M⁻¹v with the factored Schur complement, its time counted as the factorization's.
@@ -834,7 +860,7 @@ void Solver::timed_solve(Vec& v) {
 // The Newton direction for the complementarity right-hand side held in b.G (scaled space) and
 // lp_.g, residual weight η and the τκ right-hand side rτ.  scaled_needed: whether dỸ and dZ̃
 // are read afterwards (the predictor's), not only dY and dZ.
-void Solver::direction(double eta, double rtau, bool scaled_needed) {
+void Solver::direction(Real eta, Real rtau, bool scaled_needed) {
   // rhs = A(T) + η rp with T = R (G − η Rᵀ rd R) Rᵀ.
   rhs_ = eta * rp_;
   for (auto& b : psd_) {
@@ -864,38 +890,38 @@ void Solver::direction(double eta, double rtau, bool scaled_needed) {
   // end game, where dτ = 0 and E3 = 0, by refine_in_end_game).  A correction is worth its cost
   // only when the error is not small against what the step is to achieve: the residual
   // reduction η·rp, η·rg, or the tolerance itself.
-  const double e1_ok = 1e-3 * (eta * rp_.lpNorm<Eigen::Infinity>() + settings_.tolerance * tau_ * (1 + c_norm_));
-  const double e3_ok = 1e-3 * (eta * std::fabs(rg_) + settings_.tolerance * tau_ * (1 + std::fabs(pobj_)));
+  const Real e1_ok = 1e-3 * (eta * rp_.lpNorm<Eigen::Infinity>() + settings_.tolerance * tau_ * (1 + c_norm_));
+  const Real e3_ok = 1e-3 * (eta * std::fabs(rg_) + settings_.tolerance * tau_ * (1 + std::fabs(pobj_)));
   if (fixed_tau_) {
     if (m_ > 0) refine_in_end_game(eta, e1_ok, scaled_needed);
     return;
   }
-  const double pivot = den_ + kappa_ / tau_;
+  const Real pivot = den_ + kappa_ / tau_;
   Vec ay;
-  double f0y = 0;
+  Real f0y = 0;
   // dx = p + q dτ with p = M⁻¹ rhs.  The τ equation needs ⟨F₀, dY⟩; it is evaluated on the
   // direction itself (formed in the scaled space), not as t₀ − uᵀp, which cancels.
-  auto solve_tau = [&](const Vec& rhs1, double rhs3, double eta_rd, bool with_g) {
+  auto solve_tau = [&](const Vec& rhs1, Real rhs3, Real eta_rd, bool with_g) {
     p_ = rhs1;
     timed_solve(p_);
     build_direction(p_, 0.0, eta_rd, with_g);
     direction_products(ay, f0y);
-    const double cp = m_ > 0 ? problem_.c.dot(p_) : 0.0;
-    const double dtau = (rhs3 - f0y + cp) / pivot;
+    const Real cp = m_ > 0 ? problem_.c.dot(p_) : 0.0;
+    const Real dtau = (rhs3 - f0y + cp) / pivot;
     return std::make_pair(Vec(p_ + q_ * dtau), dtau);
   };
   dual_direction_lost_ = false;
   for (int round = 0; round < 2 && m_ > 0; ++round) {
     direction_products(ay, f0y);
     const Vec e1 = ay - problem_.c * dtau_ + eta * rp_;
-    const double e3 = f0y - problem_.c.dot(dx_) - dkappa_ + eta * rg_;
+    const Real e3 = f0y - problem_.c.dot(dx_) - dkappa_ + eta * rg_;
     if (e1.lpNorm<Eigen::Infinity>() <= e1_ok && std::fabs(e3) <= e3_ok) break;
     // After one correction the direction still does not reduce the dual residual at a full
     // step (‖E1‖ above η‖rp‖): the embedding's system has lost its digits (run() then starts
     // the end game).
     if (round == 1 && e1.lpNorm<Eigen::Infinity>() > eta * rp_.lpNorm<Eigen::Infinity>()) dual_direction_lost_ = true;
     const Vec dx_before = dx_;
-    const double dtau_before = dtau_;
+    const Real dtau_before = dtau_;
     auto [cx, ct] = solve_tau(e1, -e3, 0.0, false);
     dx_ = dx_before + cx;
     dtau_ = dtau_before + ct;
@@ -920,12 +946,12 @@ void Solver::direction(double eta, double rtau, bool scaled_needed) {
 // minimizes another norm); on gpp100 the recurrence and E1 of the summed direction agreed to
 // 1e-17.  dỸ and dZ̃ are formed again from the summed dZ at the end when the predictor's
 // second-order term is to read them.
-void Solver::refine_in_end_game(double eta, double tolerance, bool scaled_needed) {
+void Solver::refine_in_end_game(Real eta, Real tolerance, bool scaled_needed) {
   Vec ay;
-  double f0y = 0;
+  Real f0y = 0;
   direction_products(ay, f0y);
   Vec r = ay + eta * rp_;  // E1: the residual of M v = E1
-  double r_norm = r.lpNorm<Eigen::Infinity>();
+  Real r_norm = r.lpNorm<Eigen::Infinity>();
   if (r_norm <= tolerance) return;
   for (auto& b : psd_) b.sum_dY = b.dY, b.sum_dZ = b.dZ;
   lp_.sum_dy = lp_.dy, lp_.sum_dz = lp_.dz;
@@ -937,16 +963,16 @@ void Solver::refine_in_end_game(double eta, double tolerance, bool scaled_needed
   // The flexible (Polak–Ribière) β: SchurSystem::solve refines against M̂ and may use a shifted
   // factor, so the preconditioner is not exactly one fixed linear operator.
   Vec z = precondition(r), v = z, mv;
-  double rz = r.dot(z);
+  Real rz = r.dot(z);
   for (int k = 0; k < 4; ++k) {
     build_direction(v, 0.0, 0.0, false);
     direction_products(mv, f0y);
     mv = -mv;  // M v
-    const double vmv = v.dot(mv);
+    const Real vmv = v.dot(mv);
     if (!(vmv > 0) || !(rz > 0)) break;
-    const double a = rz / vmv;
+    const Real a = rz / vmv;
     Vec r_next = r - a * mv;
-    const double r_next_norm = r_next.lpNorm<Eigen::Infinity>();
+    const Real r_next_norm = r_next.lpNorm<Eigen::Infinity>();
     if (!(r_next_norm < r_norm)) break;
     for (auto& b : psd_) b.sum_dY += a * b.dY, b.sum_dZ += a * b.dZ;  // the direction += a · v's
     lp_.sum_dy += a * lp_.dy, lp_.sum_dz += a * lp_.dz;
@@ -954,7 +980,7 @@ void Solver::refine_in_end_game(double eta, double tolerance, bool scaled_needed
     r_norm = r_next_norm;
     if (r_norm <= tolerance) break;
     Vec z_next = precondition(r_next);
-    const double beta = std::max(0.0, z_next.dot(r_next - r) / rz);
+    const Real beta = std::max<Real>(0.0, z_next.dot(r_next - r) / rz);
     r = std::move(r_next);
     rz = r.dot(z_next);
     v = z_next + beta * v;
@@ -985,10 +1011,10 @@ void Solver::refine_in_end_game(double eta, double tolerance, bool scaled_needed
 // dZ = η rd + P + dτ Q is linear in dτ,
 // so its scaled form needs one congruence, and ⟨F₀, dY_p⟩ = ⟨RᵀF₀R, G − η Rᵀrd R − RᵀPR⟩ is an
 // inner product in the scaled space (no cancellation, no second direction).
-void Solver::first_direction(double eta, double rtau) {
+void Solver::first_direction(Real eta, Real rtau) {
   p_ = rhs_;
   timed_solve(p_);
-  double f0y = 0;
+  Real f0y = 0;
   for (auto& b : psd_) {
     b.dZ.setZero(b.n, b.n);
     b.set_coefs([&](const Term& t) { return t.var < m_ ? p_[t.var] : 0.0; });
@@ -1018,7 +1044,7 @@ void Solver::first_direction(double eta, double rtau) {
       for (auto [var, v] : lp_.rows[static_cast<std::size_t>(l)])
         if (var == m_) f0y += v * dy_p[l];
   }
-  const double cp = m_ > 0 ? problem_.c.dot(p_) : 0.0;
+  const Real cp = m_ > 0 ? problem_.c.dot(p_) : 0.0;
   dtau_ = fixed_tau_ ? 0.0 : (-eta * rg_ + rtau / tau_ - f0y + cp) / (den_ + kappa_ / tau_);
   dkappa_ = fixed_tau_ ? 0.0 : (rtau - kappa_ * dtau_) / tau_;
   if (fixed_tau_) {  // dτ = 0: q and Q are not formed in the end game (prepare_tau_elimination)
@@ -1065,7 +1091,7 @@ void Solver::finish_direction(bool with_g) {
 }
 
 // dZ = η rd + A*(dx) − F₀ dτ and dZ̃ = Rᵀ dZ R, then finish_direction.
-void Solver::build_direction(const Vec& dx, double dtau, double eta, bool with_g) {
+void Solver::build_direction(const Vec& dx, Real dtau, Real eta, bool with_g) {
   for (auto& b : psd_) {
     b.dZ = eta * b.rd;
     b.set_coefs([&](const Term& t) { return t.var < m_ ? dx[t.var] : -dtau; });
@@ -1088,13 +1114,13 @@ void Solver::build_direction(const Vec& dx, double dtau, double eta, bool with_g
 }
 
 // A(dY) and ⟨F₀, dY⟩ of the current direction.
-void Solver::direction_products(Vec& ay, double& f0y) {
+void Solver::direction_products(Vec& ay, Real& f0y) {
   ay = Vec::Zero(m_);
   f0y = 0;
   for (auto& b : psd_) {
     b.dots(b.dY);
     for (std::size_t k = 0; k < b.terms.size(); ++k) {
-      const double v = b.term_values[static_cast<Eigen::Index>(k)];
+      const Real v = b.term_values[static_cast<Eigen::Index>(k)];
       if (b.terms[k].var < m_) ay[b.terms[k].var] += v;
       else f0y += v;
     }
@@ -1111,8 +1137,8 @@ void Solver::direction_products(Vec& ay, double& f0y) {
 // Steps beyond 1/step_fraction are never taken (the step is min(1, γ·α), with the fraction γ
 // equal to step_fraction once α ≥ 1), so the search is capped there and only the blocks that
 // bind below the running minimum cost more than one Cholesky factorization.
-double Solver::max_step() const {
-  double a = 1.0 / settings_.step_fraction;
+Real Solver::max_step() const {
+  Real a = 1.0 / settings_.step_fraction;
   a = std::min(a, max_step_lp(lp_.y, lp_.dy));
   a = std::min(a, max_step_lp(lp_.z, lp_.dz));
   if (dtau_ < 0) a = std::min(a, -tau_ / dtau_);
@@ -1127,7 +1153,7 @@ double Solver::max_step() const {
 // Moves to the new iterate if every block of Y and Z passes a Cholesky factorization.  The trial
 // point is formed in the factors' scratch (work, G) and factored there; Y and Z are updated only
 // once every block has passed, so a failed trial leaves the iterate as it was.
-bool Solver::take_step(double alpha) {
+bool Solver::take_step(Real alpha) {
   for (auto& b : psd_) {
     b.work = b.Y + alpha * b.dY;
     b.G = b.Z + alpha * b.dZ;
@@ -1156,7 +1182,7 @@ bool Solver::take_step(double alpha) {
   lp_.yp = lp_.y + alpha * lp_.dy;
   lp_.zp = lp_.z + alpha * lp_.dz;
   if ((lp_.yp.array() <= 0).any() || (lp_.zp.array() <= 0).any()) return false;
-  const double tau = tau_ + alpha * dtau_, kappa = kappa_ + alpha * dkappa_;
+  const Real tau = tau_ + alpha * dtau_, kappa = kappa_ + alpha * dkappa_;
   if (!(tau > 0) || (!fixed_tau_ && !(kappa > 0))) return false;
   for (auto& b : psd_) {
     // The trial point again, entry by entry the same arithmetic (so Ly, Lz are the factors of
@@ -1241,7 +1267,7 @@ bool Solver::abandon_end_game() {
   return true;
 }
 
-void Solver::save_best(double err) {
+void Solver::save_best(Real err) {
   if (!(err < best_err_)) return;
   best_err_ = err;
   best_x_ = x_;
@@ -1272,15 +1298,17 @@ void Solver::fill_result(Result& r, Status status, const std::string& message) {
   Solution& sol = r.solution;
   const std::size_t nb = problem_.blocks.size();
   // psd(i): the i-th PSD block's matrix (no copies of the iterate: they would raise the peak).
-  auto unpack = [&](auto&& psd, const Vec& lp, double scale, std::vector<Mat>& out) {
-    out.assign(nb, Mat());
+  // The result is double; the extended-precision build rounds its iterate here (a no-op cast in
+  // the double build).
+  auto unpack = [&](auto&& psd, const Vec& lp, Real scale, std::vector<Eigen::MatrixXd>& out) {
+    out.assign(nb, Eigen::MatrixXd());
     int offset = 0;
     for (std::size_t k = 0; k < nb; ++k) {
       const Block& b = problem_.blocks[k];
       if (b.kind == BlockKind::psd) {
-        out[k] = psd(static_cast<std::size_t>(block_index_[k])) * scale;
+        out[k] = (psd(static_cast<std::size_t>(block_index_[k])) * scale).template cast<double>();
       } else {
-        out[k] = (lp.segment(offset, b.dim) * scale).asDiagonal();
+        out[k] = (lp.segment(offset, b.dim) * scale).template cast<double>().asDiagonal();
         offset += b.dim;
       }
     }
@@ -1291,11 +1319,11 @@ void Solver::fill_result(Result& r, Status status, const std::string& message) {
   auto best_Z = [&](std::size_t i) -> const Mat& { return best_Z_[i]; };
   if (status == Status::primal_infeasible) {
     unpack(Y, lp_.y, 1.0 / f0y_, sol.primal_infeasibility_certificate);
-    sol.certificate_residual = cert_primal_;
+    sol.certificate_residual = static_cast<double>(cert_primal_);
   } else if (status == Status::dual_infeasible) {
-    const double cx = problem_.c.dot(x_);
-    sol.dual_infeasibility_certificate = x_ / (-cx);
-    sol.certificate_residual = cert_dual_;
+    const Real cx = problem_.c.dot(x_);
+    sol.dual_infeasibility_certificate = (x_ / (-cx)).template cast<double>();
+    sol.certificate_residual = static_cast<double>(cert_dual_);
   }
   const bool use_best = status != Status::solved && status != Status::primal_infeasible &&
                         status != Status::dual_infeasible && best_x_.size() == x_.size() && !best_Y_.empty();
@@ -1303,13 +1331,13 @@ void Solver::fill_result(Result& r, Status status, const std::string& message) {
                    status != Status::primal_infeasible && status != Status::dual_infeasible)) {
     unpack(best_Y, best_lpy_, 1.0 / best_tau_, sol.Y);
     unpack(best_Z, best_lpz_, 1.0 / best_tau_, sol.Z);
-    sol.x = best_x_ / best_tau_;
+    sol.x = (best_x_ / best_tau_).template cast<double>();
   } else {
     unpack(Y, lp_.y, 1.0 / tau_, sol.Y);
     unpack(Z, lp_.z, 1.0 / tau_, sol.Z);
-    sol.x = x_ / tau_;
+    sol.x = (x_ / tau_).template cast<double>();
   }
-  info.dimacs = dimacs_errors_of_valid(problem_, sol.x, sol.Z, sol.Y);  // solve() validated the problem
+  info.dimacs = dimacs_of_result(problem_, sol);
   info.primal_objective = m_ > 0 ? problem_.c.dot(sol.x) : 0.0;
   double f0y = 0;
   for (const Entry& e : problem_.entries)
@@ -1341,9 +1369,9 @@ Result Solver::run() {
   std::string message = "the iteration limit was reached";
   int iter = 0;
   int stalls = 0;
-  double previous_err = std::numeric_limits<double>::infinity();
-  double previous_tau = 0;
-  double best_cert = std::numeric_limits<double>::infinity();
+  Real previous_err = std::numeric_limits<Real>::infinity();
+  Real previous_tau = 0;
+  Real best_cert = std::numeric_limits<Real>::infinity();
   if (log_ && settings_.verbosity > 0) {
     const auto hkm_blocks = std::count_if(psd_.begin(), psd_.end(), [](const PsdBlock& b) { return b.hkm; });
     if (hkm_blocks > 0)
@@ -1351,20 +1379,20 @@ Result Solver::run() {
             << " until the end game, NT on the others\n";
     *log_ << " it      primal obj        dual obj   p.infeas  d.infeas       gap        mu       tau     kappa   step\n";
   }
-  double last_alpha = 0;
+  Real last_alpha = 0;
   // Back to the iterate where τ was frozen (abandon_end_game), if that can still help: the stall
   // count starts afresh, and τ is not known to have settled.
   auto went_back = [&] {
     if (!abandon_end_game()) return false;
     stalls = 0;
-    previous_err = std::numeric_limits<double>::infinity();
+    previous_err = std::numeric_limits<Real>::infinity();
     last_alpha = 0;
     return true;
   };
   for (;; ++iter) {
     const auto ts = Clock::now();
     residuals();
-    const double err = std::max({err1_, err3_, std::fabs(err5_), err6_});
+    const Real err = std::max({err1_, err3_, std::fabs(err5_), err6_});
     save_best(err);
     if (log_ && settings_.verbosity > 0) {
       *log_ << std::setw(3) << iter << std::scientific << std::setprecision(8) << std::setw(16) << pobj_
@@ -1396,7 +1424,7 @@ Result Solver::run() {
     }
     // Stop when the errors have not improved by a tenth for kStallIterations iterations.
     // (An infeasible problem's normalized errors grow as τ → 0; its certificates improve.)
-    const double cert = std::min(cert_primal_, cert_dual_);
+    const Real cert = std::min(cert_primal_, cert_dual_);
     const bool cert_progress = cert < 0.9 * best_cert;
     best_cert = std::min(best_cert, cert);
     if (err < 0.9 * previous_err || cert_progress) stalls = 0;
@@ -1480,8 +1508,8 @@ Result Solver::run() {
       break;
     }
     symmetrize_direction();
-    const double alpha_a = std::min(1.0, max_step());
-    double mu_a = (tau_ + alpha_a * dtau_) * (kappa_ + alpha_a * dkappa_);
+    const Real alpha_a = std::min<Real>(1.0, max_step());
+    Real mu_a = (tau_ + alpha_a * dtau_) * (kappa_ + alpha_a * dkappa_);
     for (auto& b : psd_) {
       if (b.hkm) {  // ⟨Y + α dY, Z + α dZ⟩, without n×n temporaries
         const auto y = b.Y.reshaped(), z = b.Z.reshaped(), dy = b.dY.reshaped(), dz = b.dZ.reshaped();
@@ -1494,20 +1522,20 @@ Result Solver::run() {
     }
     mu_a += ((lp_.lambda + alpha_a * lp_.dyt).array() * (lp_.lambda + alpha_a * lp_.dzt).array()).sum();
     mu_a /= (nu_ + (fixed_tau_ ? 0.0 : 1.0));
-    double sigma = std::clamp(std::pow(std::max(mu_a, 0.0) / mu_, 3.0), 0.0, 1.0);
+    Real sigma = std::clamp<Real>(std::pow(std::max<Real>(mu_a, 0.0) / mu_, 3.0), 0.0, 1.0);
     // In the end game μ is not driven below the level where complementarity is a tenth of the
     // tolerance (err6 = ν μ / (τ² (1 + |cᵀx| + |⟨F₀,Y⟩|))): pushing it further only makes W, and
     // with it M, worse conditioned, and the dual equality — which the direction meets only
     // through M — then stalls or grows (control2, hinf1).  The steps go to feasibility instead.
     if (fixed_tau_) {
-      const double mu_floor = 0.1 * settings_.tolerance * tau_ * tau_ * (1 + std::fabs(pobj_) + std::fabs(dobj_)) / nu_;
-      sigma = std::clamp(std::max(sigma, mu_floor / mu_), 0.0, 1.0);
+      const Real mu_floor = 0.1 * settings_.tolerance * tau_ * tau_ * (1 + std::fabs(pobj_) + std::fabs(dobj_)) / nu_;
+      sigma = std::clamp<Real>(std::max<Real>(sigma, mu_floor / mu_), 0.0, 1.0);
     }
     // Corrector: Λ∘(dỸ + dZ̃) = σμI − Λ² − w·dỸₐ∘dZ̃ₐ, with w = 1 (Mehrotra).  When the
     // second-order term makes the step much shorter than the predictor's, it is retried with
     // w = 0 (pure centring) and the longer of the two steps is kept.
-    const double rtau_center = sigma * mu_ - tau_ * kappa_;
-    const double second_tau = dtau_ * dkappa_;
+    const Real rtau_center = sigma * mu_ - tau_ * kappa_;
+    const Real second_tau = dtau_ * dkappa_;
     // dỸ∘dZ̃ = (dỸ dZ̃ + (dỸ dZ̃)ᵀ)/2 (both factors are symmetric), held in work: the directions
     // do not use it, and take_step, which does, comes after both correctors.
     for (auto& b : psd_) {
@@ -1525,7 +1553,7 @@ Result Solver::run() {
       });
     }
     lp_.corr = lp_.dyt.cwiseProduct(lp_.dzt);
-    auto corrector = [&](double w) {
+    auto corrector = [&](Real w) {
       for (auto& b : psd_) {
         if (b.hkm) {  // H = σμZ⁻¹ − Y − w·sym(dYₐ dZₐ Z⁻¹)
           b.G = (sigma * mu_) * b.Zinv - b.Y - w * b.work;
@@ -1534,7 +1562,7 @@ Result Solver::run() {
         b.G.resize(b.n, b.n);
         for (int j = 0; j < b.n; ++j)
           for (int i = 0; i < b.n; ++i) {
-            const double rc = (i == j ? sigma * mu_ - b.lambda[i] * b.lambda[i] : 0.0) - w * b.work(i, j);
+            const Real rc = (i == j ? sigma * mu_ - b.lambda[i] * b.lambda[i] : 0.0) - w * b.work(i, j);
             b.G(i, j) = 2.0 * rc / (b.lambda[i] + b.lambda[j]);
           }
       }
@@ -1543,10 +1571,10 @@ Result Solver::run() {
       symmetrize_direction();
       return max_step();
     };
-    double step = corrector(1.0);
-    if (std::min(1.0, step) < 0.5 * alpha_a) {
+    Real step = corrector(1.0);
+    if (std::min<Real>(1.0, step) < 0.5 * alpha_a) {
       save_direction();
-      const double centring = corrector(0.0);
+      const Real centring = corrector(0.0);
       if (centring <= step) restore_direction();
       else step = centring;
     }
@@ -1557,11 +1585,11 @@ Result Solver::run() {
     // next direction no room.  Near the optimum (all errors below end_game_tolerance) the full step_fraction: the
     // last steps must reach feasibility, and with the shorter fraction the graph-partition
     // tests (no interior) kept shrinking τ, never started the end game and stopped at 2.6e-7.
-    const double short_fraction = std::min(settings_.short_step_fraction, settings_.step_fraction);
-    const double fraction = err <= settings_.end_game_tolerance
+    const Real short_fraction = std::min(settings_.short_step_fraction, settings_.step_fraction);
+    const Real fraction = err <= settings_.end_game_tolerance
                                 ? settings_.step_fraction
-                                : short_fraction + (settings_.step_fraction - short_fraction) * std::min(1.0, step);
-    double alpha = std::min(1.0, fraction * step);
+                                : short_fraction + (settings_.step_fraction - short_fraction) * std::min<Real>(1.0, step);
+    Real alpha = std::min<Real>(1.0, fraction * step);
     bool moved = false;
     for (int tries = 0; tries < 30 && alpha > 1e-12; ++tries, alpha *= 0.7)
       if (take_step(alpha)) {
@@ -1585,6 +1613,35 @@ Result Solver::run() {
 
 }  // namespace
 
+namespace detail {
+inline namespace TRAILERCERT_SDP_PRECISION {  // this build's solve (real.hpp)
+Result solve_in_precision(const Problem& problem, const Settings& settings, std::ostream* log) {
+  Solver solver(problem, settings, log);
+  return solver.run();
+}
+}  // namespace TRAILERCERT_SDP_PRECISION
+}  // namespace detail
+
+#ifndef TRAILERCERT_SDP_EXTENDED
+namespace detail {
+inline namespace extended {  // the same function of the extended-precision build (real.hpp)
+Result solve_in_precision(const Problem& problem, const Settings& settings, std::ostream* log);
+}
+}  // namespace detail
+
+namespace {
+// Settings::extended_max_work's estimate: m³ + Σ (m²n² + n³) over the PSD blocks, + m²·(LP size).
+double extended_precision_work(const Problem& problem) {
+  const double m = problem.num_variables;
+  double work = m * m * m;
+  for (const Block& b : problem.blocks) {
+    const double n = b.dim;
+    work += b.kind == BlockKind::psd ? m * m * n * n + n * n * n : m * m * n;
+  }
+  return work;
+}
+}  // namespace
+
 std::array<double, 6> dimacs_errors(const Problem& problem, const Vec& x, const std::vector<Mat>& Z,
                                     const std::vector<Mat>& Y) {
   const int m = problem.num_variables;
@@ -1605,8 +1662,42 @@ Result solve(const Problem& problem, const Settings& settings, std::ostream* log
   std::string why;
   if (!settings.IsValid(&why)) throw std::invalid_argument("invalid SDP settings: " + why);
   if (why = problem.validate(); !why.empty()) throw std::invalid_argument("invalid SDP problem: " + why);
-  Solver solver(problem, settings, log);
-  return solver.run();
+  const auto start = Clock::now();
+  auto finish = [&](Result r, bool extended) {
+    r.info.extended_precision = extended;
+    r.info.seconds = seconds_since(start);
+    return r;
+  };
+  if (settings.precision == Precision::extended) return finish(detail::extended::solve_in_precision(problem, settings, log), true);
+  Result result = detail::standard::solve_in_precision(problem, settings, log);
+  const bool short_of_tolerance =
+      result.info.status == Status::solved_inaccurate || result.info.status == Status::numerical_error;
+  if (settings.precision == Precision::standard || !short_of_tolerance ||
+      extended_precision_work(problem) > settings.extended_max_work)
+    return finish(std::move(result), false);
+  // The retry gets what is left of the time limit (none left: the double result stands).
+  Settings again = settings;
+  if (settings.time_limit_seconds > 0) {
+    again.time_limit_seconds = settings.time_limit_seconds - seconds_since(start);
+    if (!(again.time_limit_seconds > 0)) return finish(std::move(result), false);
+  }
+  if (log && settings.verbosity > 0)
+    *log << "     " << to_string(result.info.status) << " in double precision: solving again in extended precision\n";
+  Result extended = detail::extended::solve_in_precision(problem, again, log);
+  auto worst = [](const Info& info) {
+    double w = 0;
+    for (double e : info.dimacs) w = std::max(w, std::fabs(e));
+    return w;
+  };
+  const bool better = worst(extended.info) < worst(result.info) &&
+                      extended.info.status != Status::primal_infeasible && extended.info.status != Status::dual_infeasible;
+  if (log && settings.verbosity > 0)
+    *log << "     extended precision: " << to_string(extended.info.status) << ", largest error " << worst(extended.info)
+         << (better ? " (kept)" : " (the double result is kept)") << '\n';
+  if (!better) return finish(std::move(result), false);
+  extended.info.message += " (in extended precision; in double: " + result.info.message + ")";
+  return finish(std::move(extended), true);
 }
+#endif
 
 }  // namespace trailercert::sdp

@@ -93,6 +93,16 @@ void write_sdpa(const Problem& problem, const std::string& path);  // atomic: te
 
 enum class LinearSolver { automatic, dense, sparse };  // Schur complement factorization
 
+// Floating-point precision of the iterations (docs/sdp.md, "Extended precision").  Extended is
+// long double: x87 extended precision on x86-64 (a 64-bit significand against double's 53), on
+// Eigen's kernels and dense Schur complements only, about ten times the time of double.
+enum class Precision {
+  automatic,  // double; solved again in extended precision when that ends short of the tolerance
+              // (solved-inaccurate, numerical-error) and the problem is small (extended_max_work)
+  standard,   // double only
+  extended,   // extended only
+};
+
 struct Settings {
   double tolerance = 1e-8;             // all six DIMACS errors below this: solved
   double inaccurate_tolerance = 1e-6;  // ... below this when progress stops: solved-inaccurate
@@ -109,6 +119,11 @@ struct Settings {
   // PSD blocks of at least this order take the HKM direction instead of NT's until the end game
   // (0: none, NT everywhere; docs/sdp.md).  64: where the blocks' kernels go to BLAS.
   int hkm_order = 64;
+  Precision precision = Precision::automatic;
+  // automatic: the largest problem solved again in extended precision, in estimated multiply–adds
+  // of one iteration, m³ + Σ over the PSD blocks of (m²n² + n³) (m variables, blocks of order n):
+  // 2e7, a second or so in extended precision.  SDPLIB's hinf problems are 1.7e4.
+  double extended_max_work = 2e7;
   int verbosity = 0;                   // 0 silent, 1 a line per iteration on the log stream
 
   // True when usable; otherwise false and *reason (if given) names the field, value and rule.
@@ -152,6 +167,7 @@ struct Info {
   double factor_seconds = 0.0;    // factoring and solving it
   double step_seconds = 0.0;      // scaling, directions, step lengths, Cholesky checks
   bool sparse_schur = false;      // CHOLMOD was used
+  bool extended_precision = false;  // the result is the extended-precision solve's (Settings::precision)
   std::string message;            // why it stopped, in words
 
   std::string FullReport() const;

@@ -1,0 +1,107 @@
+// dense_lapack.hpp in the extended-precision build (real.hpp): BLAS and LAPACK have no long
+// double, so these are Eigen's kernels and plain loops, with the contracts of the header.  The
+// build's thresholds (kLapackOrder, kLapackSchurOrder) are never reached, so the solver does not
+// call them; they are complete all the same, and tests/sdp/test_dense_eigen.cpp holds them to
+// the header's contracts.
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+#include "dense_lapack.hpp"
+
+TRAILERCERT_SDP_DETAIL_BEGIN
+
+namespace {
+using Vector = RealVector;
+using Matrix = RealMatrix;
+
+void symmetrize(MatRef out) {
+  for (Eigen::Index j = 0; j < out.cols(); ++j)
+    for (Eigen::Index i = j + 1; i < out.rows(); ++i) out(i, j) = out(j, i) = Real(0.5) * (out(i, j) + out(j, i));
+}
+}  // namespace
+
+void multiply(ConstMatRef a, bool transpose_a, ConstMatRef b, bool transpose_b, MatRef out) {
+  if (transpose_a && transpose_b) out.noalias() = a.transpose() * b.transpose();
+  else if (transpose_a) out.noalias() = a.transpose() * b;
+  else if (transpose_b) out.noalias() = a * b.transpose();
+  else out.noalias() = a * b;
+}
+
+void gram(ConstMatRef a, bool transpose, MatRef out) {
+  if (transpose) out.noalias() = a.transpose() * a;
+  else out.noalias() = a * a.transpose();
+  symmetrize(out);
+}
+
+void congruence_transposed(ConstMatRef r, ConstMatRef x, MatRef out) {
+  const Matrix xr = x.selfadjointView<Eigen::Lower>() * r;
+  out.noalias() = r.transpose() * xr;
+  symmetrize(out);
+}
+
+void congruence(ConstMatRef r, ConstMatRef x, MatRef out) {
+  const Matrix xrt = x.selfadjointView<Eigen::Lower>() * r.transpose();
+  out.noalias() = r * xrt;
+  symmetrize(out);
+}
+
+bool cholesky(MatRef a) {  // column by column in the lower triangle; the strict upper one untouched
+  const Eigen::Index n = a.rows();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    Real pivot = a(j, j);
+    for (Eigen::Index k = 0; k < j; ++k) pivot -= a(j, k) * a(j, k);
+    if (!(pivot > 0)) return false;
+    const Real ljj = std::sqrt(pivot);
+    a(j, j) = ljj;
+    for (Eigen::Index i = j + 1; i < n; ++i) {
+      Real s = a(i, j);
+      for (Eigen::Index k = 0; k < j; ++k) s -= a(i, k) * a(j, k);
+      a(i, j) = s / ljj;
+    }
+  }
+  return true;
+}
+
+void cholesky_solve(ConstMatRef factor, Eigen::Ref<Vector> b) {
+  factor.triangularView<Eigen::Lower>().solveInPlace(b);
+  factor.transpose().triangularView<Eigen::Upper>().solveInPlace(b);
+}
+
+void symmetric_multiply_upper(ConstMatRef a, const Vector& x, Vector& y) {
+  y.noalias() = a.selfadjointView<Eigen::Upper>() * x;
+}
+
+void lower_solve(ConstMatRef l, MatRef b) { l.triangularView<Eigen::Lower>().solveInPlace(b); }
+
+void times_lower(MatRef b, ConstMatRef l) {
+  const Matrix product = b * l.triangularView<Eigen::Lower>();
+  b = product;
+}
+
+bool cholesky_inverse(ConstMatRef l, MatRef out) {
+  const Eigen::Index n = l.rows();
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (!(l(i, i) != 0)) return false;
+  Matrix inverse = Matrix::Identity(n, n);  // L⁻¹, then L⁻ᵀ L⁻¹
+  l.triangularView<Eigen::Lower>().solveInPlace(inverse);
+  out.noalias() = inverse.transpose() * inverse;
+  symmetrize(out);
+  return true;
+}
+
+bool symmetric_eigen(ConstMatRef a, Vector& values, Matrix& vectors) {
+  Eigen::SelfAdjointEigenSolver<Matrix> es(Matrix(a.selfadjointView<Eigen::Lower>()));
+  if (es.info() != Eigen::Success) return false;
+  values = es.eigenvalues();
+  vectors = es.eigenvectors();
+  return true;
+}
+
+bool symmetric_eigenvalues(ConstMatRef a, Vector& values) {
+  Eigen::SelfAdjointEigenSolver<Matrix> es(Matrix(a.selfadjointView<Eigen::Lower>()), Eigen::EigenvaluesOnly);
+  if (es.info() != Eigen::Success) return false;
+  values = es.eigenvalues();
+  return true;
+}
+
+TRAILERCERT_SDP_DETAIL_END
