@@ -12,6 +12,7 @@ trailercert_add_test(test_sdp_extended
   LABELS "fast;sanitize")
 target_include_directories(test_sdp_extended PRIVATE ${PROJECT_SOURCE_DIR}/synthesis/sdp/src)
 target_compile_definitions(test_sdp_extended PRIVATE TRAILERCERT_SDP_EXTENDED)
+target_link_libraries(test_sdp_extended PRIVATE trailercert_sdp_extended_flags)  # long double on purpose
 # SDPLIB accuracy: every file in ${TRAILERCERT_SHARED_DIR}/data/sdplib (skipped when absent).
 trailercert_add_test(test_sdplib
   SOURCES test_sdplib.cpp

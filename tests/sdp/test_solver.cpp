@@ -111,29 +111,28 @@ Settings with_precision(Precision precision) {
 }
 
 // The extended-precision build (src/real.hpp) on its own: the planted optimum on every kind of
-// block (fixed sizes, svec, Eigen's dynamic kernels, and a block of order 70, which the double
-// build gives to BLAS and HKM and the extended one keeps on Eigen with HKM), to the same bounds
-// as the double build; the result says which build produced it.
+// block (a fixed size, svec, Eigen's dynamic kernels, the LP block), to the same bounds as the
+// double build; the result says which build produced it.  (Its blocks of order 64 and above
+// run the same Eigen kernels as these, with the HKM direction, forced here from order 12; a
+// 70×70 block took 36 s in the sanitizer build.)
 TEST(SdpSolver, ExtendedPrecisionReachesThePlantedOptimum) {
-  Planted t = planted(31, {70, 12, 5, 1}, 3, 10);
+  Planted t = planted(31, {20, 12, 5, 1}, 3, 10);
   const Result r = solve(t.problem, with_precision(Precision::extended));
   expect_planted_optimum(t, r);
   EXPECT_TRUE(r.info.extended_precision);
   const Result d = solve(t.problem, with_precision(Precision::standard));
   expect_planted_optimum(t, d);
   EXPECT_FALSE(d.info.extended_precision);
-  // A problem of the double build's sparse size is factored densely in extended precision.
+  // Asked for CHOLMOD, the extended build (which has none) factors the Schur complement densely;
+  // and the HKM direction on the two dynamic blocks.
   Settings sparse = with_precision(Precision::extended);
   sparse.linear_solver = LinearSolver::sparse;
+  sparse.hkm_order = 12;
   const Result s = solve(t.problem, sparse);
   expect_planted_optimum(t, s);
   EXPECT_FALSE(s.info.sparse_schur);
 }
 
-// Precision::automatic: a tolerance below what double arithmetic reaches (1e-15 on this
-// problem) ends the double solve short of it; the problem is small, so it is solved again in
-// extended precision, which meets it.  With no work allowed for that (extended_max_work = 0),
-// or with precision standard, the double result stands.
 // Precision::automatic with a tolerance that neither precision can meet (1e-17: the returned
 // solution is double): the double solve ends short of it, the problem is small, so it is solved
 // again in extended precision, and whichever result has the smaller errors is returned — never

@@ -175,7 +175,7 @@ void BlockTerms::use_svec() {
     const Term& term = terms[t];
     for (std::size_t e = 0; e < term.value.size(); ++e) {
       const int i = term.col[e], j = term.row[e];  // (i ≥ j): svec runs over the lower triangle
-      svec_terms(svec_index(n, i, j), static_cast<Eigen::Index>(t)) += (i == j ? 1.0 : std::sqrt(2.0)) * term.value[e];
+      svec_terms(svec_index(n, i, j), static_cast<Eigen::Index>(t)) += (i == j ? Real(1) : std::sqrt(Real(2))) * term.value[e];
     }
   }
   svec_start.assign(1, 0);
@@ -204,7 +204,7 @@ void BlockTerms::dots(const Mat& M) {
     constexpr int N = order_of_svec<S>();
     const int order = N == Eigen::Dynamic ? n : N;  // a constant where S is: the loops unroll
     const auto m = view<N>(M);
-    const Real r = std::sqrt(0.5);
+    const Real r = std::sqrt(Real(0.5));
     auto v = svec_vector<S>(*this);
     for (int j = 0, k = 0; j < order; ++j) {
       v[k++] = m(j, j);
@@ -226,7 +226,7 @@ void BlockTerms::add(Mat& M) {
   }
   with_svec_rows(n, [&](auto rows) {
     constexpr int S = decltype(rows)::value;
-    const Real r = std::sqrt(0.5);
+    const Real r = std::sqrt(Real(0.5));
     const auto ft = svec_columns<S>(*this);
     auto v = svec_vector<S>(*this);
     if constexpr (S == Eigen::Dynamic) {
@@ -291,7 +291,7 @@ void BlockSchur::begin(const BlockTerms& b, const Mat& W, Mat& work, Mat& produc
     const auto terms = svec_columns<S>(b);
     const Eigen::Index dim = terms.rows(), nt = terms.cols();
     Eigen::Map<Eigen::Matrix<Real, S, S>> kron(kron_.data(), dim, dim);  // kron_: at least dim²
-    const Real root2 = std::sqrt(2.0);
+    const Real root2 = std::sqrt(Real(2));
     // K's entries (p, q) and (q, p) for svec positions p = (i, j) and q = (k, l).
     const auto set_kron = [&](int p, int q, int i, int j, int k, int l) {
       const Real c = 0.5 * (i == j ? 1.0 : root2) * (k == l ? 1.0 : root2);

@@ -5,6 +5,8 @@
 // the header's contracts.
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <cmath>
+#include <stdexcept>
 
 #include "dense_lapack.hpp"
 
@@ -14,6 +16,11 @@ namespace {
 using Vector = RealVector;
 using Matrix = RealMatrix;
 
+// The LAPACK versions' checks of the shapes, with the same messages.
+void require(bool shapes_match, const char* what) {
+  if (!shapes_match) throw std::invalid_argument(std::string("sdp: ") + what + " with mismatched sizes");
+}
+
 void symmetrize(MatRef out) {
   for (Eigen::Index j = 0; j < out.cols(); ++j)
     for (Eigen::Index i = j + 1; i < out.rows(); ++i) out(i, j) = out(j, i) = Real(0.5) * (out(i, j) + out(j, i));
@@ -21,6 +28,9 @@ void symmetrize(MatRef out) {
 }  // namespace
 
 void multiply(ConstMatRef a, bool transpose_a, ConstMatRef b, bool transpose_b, MatRef out) {
+  const Eigen::Index m = transpose_a ? a.cols() : a.rows(), k = transpose_a ? a.rows() : a.cols();
+  const Eigen::Index n = transpose_b ? b.rows() : b.cols();
+  require((transpose_b ? b.cols() : b.rows()) == k && out.rows() == m && out.cols() == n, "multiply");
   if (transpose_a && transpose_b) out.noalias() = a.transpose() * b.transpose();
   else if (transpose_a) out.noalias() = a.transpose() * b;
   else if (transpose_b) out.noalias() = a * b.transpose();
@@ -28,24 +38,31 @@ void multiply(ConstMatRef a, bool transpose_a, ConstMatRef b, bool transpose_b, 
 }
 
 void gram(ConstMatRef a, bool transpose, MatRef out) {
+  const Eigen::Index n = transpose ? a.cols() : a.rows();
+  require(out.rows() == n && out.cols() == n, "gram");
   if (transpose) out.noalias() = a.transpose() * a;
   else out.noalias() = a * a.transpose();
   symmetrize(out);
 }
 
 void congruence_transposed(ConstMatRef r, ConstMatRef x, MatRef out) {
+  require(x.rows() == x.cols() && r.rows() == x.rows() && out.rows() == r.cols() && out.cols() == r.cols(),
+          "congruence");
   const Matrix xr = x.selfadjointView<Eigen::Lower>() * r;
   out.noalias() = r.transpose() * xr;
   symmetrize(out);
 }
 
 void congruence(ConstMatRef r, ConstMatRef x, MatRef out) {
+  require(x.rows() == x.cols() && r.cols() == x.rows() && out.rows() == r.rows() && out.cols() == r.rows(),
+          "congruence");
   const Matrix xrt = x.selfadjointView<Eigen::Lower>() * r.transpose();
   out.noalias() = r * xrt;
   symmetrize(out);
 }
 
 bool cholesky(MatRef a) {  // column by column in the lower triangle; the strict upper one untouched
+  if (a.cols() != a.rows()) throw std::invalid_argument("sdp: cholesky of a non-square matrix");
   const Eigen::Index n = a.rows();
   for (Eigen::Index j = 0; j < n; ++j) {
     Real pivot = a(j, j);
@@ -63,23 +80,30 @@ bool cholesky(MatRef a) {  // column by column in the lower triangle; the strict
 }
 
 void cholesky_solve(ConstMatRef factor, Eigen::Ref<Vector> b) {
+  require(factor.rows() == factor.cols() && b.size() == factor.rows(), "cholesky_solve");
   factor.triangularView<Eigen::Lower>().solveInPlace(b);
   factor.transpose().triangularView<Eigen::Upper>().solveInPlace(b);
 }
 
 void symmetric_multiply_upper(ConstMatRef a, const Vector& x, Vector& y) {
+  require(a.cols() == a.rows() && x.size() == a.rows(), "symmetric_multiply_upper");
   y.noalias() = a.selfadjointView<Eigen::Upper>() * x;
 }
 
-void lower_solve(ConstMatRef l, MatRef b) { l.triangularView<Eigen::Lower>().solveInPlace(b); }
+void lower_solve(ConstMatRef l, MatRef b) {
+  require(l.rows() == b.rows() && l.cols() == b.rows(), "lower_solve");
+  l.triangularView<Eigen::Lower>().solveInPlace(b);
+}
 
 void times_lower(MatRef b, ConstMatRef l) {
+  require(l.rows() == b.cols() && l.cols() == b.cols(), "times_lower");
   const Matrix product = b * l.triangularView<Eigen::Lower>();
   b = product;
 }
 
 bool cholesky_inverse(ConstMatRef l, MatRef out) {
   const Eigen::Index n = l.rows();
+  require(l.cols() == n && out.rows() == n && out.cols() == n, "cholesky_inverse");
   for (Eigen::Index i = 0; i < n; ++i)
     if (!(l(i, i) != 0)) return false;
   Matrix inverse = Matrix::Identity(n, n);  // L⁻¹, then L⁻ᵀ L⁻¹

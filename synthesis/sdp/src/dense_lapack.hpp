@@ -11,6 +11,8 @@
 
 #include "real.hpp"
 
+#include <limits>
+
 #include <Eigen/Dense>
 
 TRAILERCERT_SDP_DETAIL_BEGIN
@@ -19,14 +21,14 @@ TRAILERCERT_SDP_DETAIL_BEGIN
 // block, no interior) ends at 3e-8 on Eigen but, depending on the thread count, at 7e-6 on
 // OpenBLAS; below 64 the gain is small anyway.
 // (The extended-precision build has no BLAS: every block stays on Eigen.)
-inline constexpr Eigen::Index kLapackOrder = kSystemLibraries ? 64 : Eigen::Index(1) << 40;
+inline constexpr Eigen::Index kLapackOrder = kSystemLibraries ? 64 : std::numeric_limits<int>::max();
 
 // Rows from which a dense Schur complement is factored by LAPACK.  200: the synthesis LMIs have
 // at most a few dozen free variables per dense system (their large, lattice-wide systems are
 // sparse and go to CHOLMOD from 200 rows on), so they stay on Eigen; SDPLIB's theta2 (498),
 // control4 (231) and qap6 (229) gain 20–35 %, the smaller ones little (the factorization is a
 // small part of their iteration).
-inline constexpr Eigen::Index kLapackSchurOrder = kSystemLibraries ? 200 : Eigen::Index(1) << 40;
+inline constexpr Eigen::Index kLapackSchurOrder = kSystemLibraries ? 200 : std::numeric_limits<int>::max();
 
 using ConstMatRef = Eigen::Ref<const RealMatrix>;
 using MatRef = Eigen::Ref<RealMatrix>;

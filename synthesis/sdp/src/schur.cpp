@@ -113,8 +113,9 @@ bool SchurSystem::factor() {
   for (int i = 0; i < m_; ++i) diag[i] = diag[i] > 1e-300 * std::max<Real>(largest, 1e-300) ? diag[i] : std::max<Real>(largest, 1.0);
   equilibration_ = diag.cwiseSqrt().cwiseInverse();
   const auto d = equilibration_.asDiagonal();
-  // Try unregularized first, then δ = 1e-15, 1e-13, ... (relative to the unit diagonal).
-  for (Real delta = 0.0; delta <= 1e-3; delta = (delta == 0.0 ? 1e-15 : delta * 100.0)) {
+  // Try unregularized first, then δ = 1e-15, 1e-13, ... (relative to the unit diagonal; from
+  // 1e-15·kRoundingScale in extended precision).
+  for (Real delta = 0.0; delta <= 1e-3; delta = (delta == 0.0 ? 1e-15 * kRoundingScale : delta * 100.0)) {
     regularization_ = delta;
     if (shared_storage_) {
       // The equilibrated lower triangle, formed from M's upper one for each δ (dpotrf
@@ -131,7 +132,7 @@ bool SchurSystem::factor() {
     }
 #ifndef TRAILERCERT_SDP_EXTENDED
     else {
-      auto* x = static_cast<Real*>(cholmod_->matrix->x);
+      auto* x = static_cast<double*>(cholmod_->matrix->x);
       for (int j = 0; j < m_; ++j)
         for (int k = colptr_[j]; k < colptr_[j + 1]; ++k) {
           const int i = rowind_[static_cast<std::size_t>(k)];
@@ -164,7 +165,7 @@ bool SchurSystem::positive_pivots() const {
   const cholmod_factor* f = cholmod_->factor;
   if (f->is_super || f->is_ll) return true;  // LLᵀ: a non-positive pivot already set `minor`
   const auto* p = static_cast<const int*>(f->p);
-  const auto* x = static_cast<const Real*>(f->x);
+  const auto* x = static_cast<const double*>(f->x);
   for (int j = 0; j < m_; ++j)
     if (!(x[p[j]] > 0.0)) return false;  // the diagonal is stored first in each column
   return true;
@@ -206,9 +207,9 @@ void SchurSystem::solve_once(RealVector& b) const {
 #ifndef TRAILERCERT_SDP_EXTENDED
   auto& c = cholmod_->common;
   cholmod_dense* rhs = cholmod_allocate_dense(m_, 1, m_, CHOLMOD_REAL, &c);
-  std::copy(b.data(), b.data() + m_, static_cast<Real*>(rhs->x));
+  std::copy(b.data(), b.data() + m_, static_cast<double*>(rhs->x));
   cholmod_dense* sol = cholmod_solve(CHOLMOD_A, cholmod_->factor, rhs, &c);
-  if (sol) std::copy(static_cast<Real*>(sol->x), static_cast<Real*>(sol->x) + m_, b.data());
+  if (sol) std::copy(static_cast<double*>(sol->x), static_cast<double*>(sol->x) + m_, b.data());
   else b.setConstant(std::numeric_limits<Real>::quiet_NaN());
   b = b.cwiseProduct(equilibration_);
   cholmod_free_dense(&rhs, &c);
@@ -226,7 +227,7 @@ void SchurSystem::solve(RealVector& b) const {
   multiply(b, product);
   RealVector residual = rhs - product;
   Real norm = residual.lpNorm<Eigen::Infinity>();
-  const Real floor = 1e-16 * rhs.lpNorm<Eigen::Infinity>();
+  const Real floor = 1e-16 * kRoundingScale * rhs.lpNorm<Eigen::Infinity>();
   for (int k = 0; k < 8 && norm > floor; ++k) {
     solve_once(residual);
     if (!residual.allFinite()) break;

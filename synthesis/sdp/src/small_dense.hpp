@@ -81,7 +81,7 @@ void one_sided_jacobi_svd(Eigen::Matrix<Real, N, N>& B, Eigen::Matrix<Real, N, N
       for (int q = p + 1; q < N; ++q) {
         const Real alpha = B.col(p).squaredNorm(), beta = B.col(q).squaredNorm();
         const Real gamma = B.col(p).dot(B.col(q));
-        if (!(std::fabs(gamma) > 1e-15 * std::sqrt(alpha * beta))) continue;
+        if (!(std::fabs(gamma) > 1e-15 * kRoundingScale * std::sqrt(alpha * beta))) continue;
         rotated = true;
         const Real zeta = (beta - alpha) / (2.0 * gamma);
         const Real t = (zeta >= 0 ? 1.0 : -1.0) / (std::fabs(zeta) + std::sqrt(1.0 + zeta * zeta));

@@ -256,7 +256,7 @@ Real lanczos_min_eigenvalue(const Mat& L, const Mat& delta, Real cap) {
       w.noalias() -= V.leftCols(k + 1) * h.head(k + 1);
     }
     sub[k] = w.norm();
-    const bool invariant = !(sub[k] > 1e-13 * std::max(std::fabs(diag[k]), relevant));
+    const bool invariant = !(sub[k] > 1e-13 * kRoundingScale * std::max(std::fabs(diag[k]), relevant));
     const bool last = invariant || k + 1 == kmax;
     if (last || (k >= 9 && k % 5 == 4)) {
       ritz.computeFromTridiagonal(diag.head(k + 1), sub.head(k), Eigen::ComputeEigenvectors);
@@ -1619,6 +1619,11 @@ Result solve_in_precision(const Problem& problem, const Settings& settings, std:
   Solver solver(problem, settings, log);
   return solver.run();
 }
+// The DIMACS errors of a (double) solution evaluated in this build's precision: solve() scores
+// the double and the extended result by the same evaluator before it keeps one.
+std::array<double, 6> dimacs_in_precision(const Problem& problem, const Solution& solution) {
+  return dimacs_of_result(problem, solution);
+}
 }  // namespace TRAILERCERT_SDP_PRECISION
 }  // namespace detail
 
@@ -1626,6 +1631,7 @@ Result solve_in_precision(const Problem& problem, const Settings& settings, std:
 namespace detail {
 inline namespace extended {  // the same function of the extended-precision build (real.hpp)
 Result solve_in_precision(const Problem& problem, const Settings& settings, std::ostream* log);
+std::array<double, 6> dimacs_in_precision(const Problem& problem, const Solution& solution);
 }
 }  // namespace detail
 
@@ -1670,8 +1676,11 @@ Result solve(const Problem& problem, const Settings& settings, std::ostream* log
   };
   if (settings.precision == Precision::extended) return finish(detail::extended::solve_in_precision(problem, settings, log), true);
   Result result = detail::standard::solve_in_precision(problem, settings, log);
+  // Short of the tolerance by the arithmetic, not by a limit the caller set: an iteration limit
+  // can end as solved-inaccurate too (the best iterate's errors decide the status).
   const bool short_of_tolerance =
-      result.info.status == Status::solved_inaccurate || result.info.status == Status::numerical_error;
+      (result.info.status == Status::solved_inaccurate || result.info.status == Status::numerical_error) &&
+      result.info.iterations < settings.max_iterations;
   if (settings.precision == Precision::standard || !short_of_tolerance ||
       extended_precision_work(problem) > settings.extended_max_work)
     return finish(std::move(result), false);
@@ -1683,18 +1692,32 @@ Result solve(const Problem& problem, const Settings& settings, std::ostream* log
   }
   if (log && settings.verbosity > 0)
     *log << "     " << to_string(result.info.status) << " in double precision: solving again in extended precision\n";
-  Result extended = detail::extended::solve_in_precision(problem, again, log);
-  auto worst = [](const Info& info) {
+  // The largest error, by the extended evaluator for both results (the double one's own
+  // errors, evaluated in double, carry that evaluation's rounding); not finite counts as ∞.
+  auto worst = [&](const Solution& solution) {
     double w = 0;
-    for (double e : info.dimacs) w = std::max(w, std::fabs(e));
+    for (double e : detail::extended::dimacs_in_precision(problem, solution))
+      w = std::isfinite(e) ? std::max(w, std::fabs(e)) : std::numeric_limits<double>::infinity();
     return w;
   };
-  const bool better = worst(extended.info) < worst(result.info) &&
-                      extended.info.status != Status::primal_infeasible && extended.info.status != Status::dual_infeasible;
+  Result extended;
+  try {
+    extended = detail::extended::solve_in_precision(problem, again, log);
+  } catch (const std::exception& e) {  // e.g. bad_alloc: long double doubles the iterate's memory
+    result.info.message += std::string(" (extended precision failed: ") + e.what() + ")";
+    return finish(std::move(result), false);
+  }
+  const double worst_double = worst(result.solution), worst_extended = worst(extended.solution);
+  const bool better = worst_extended < worst_double && extended.info.status != Status::primal_infeasible &&
+                      extended.info.status != Status::dual_infeasible;
+  std::ostringstream tried;
+  tried << to_string(extended.info.status) << ", largest error " << worst_extended;
   if (log && settings.verbosity > 0)
-    *log << "     extended precision: " << to_string(extended.info.status) << ", largest error " << worst(extended.info)
-         << (better ? " (kept)" : " (the double result is kept)") << '\n';
-  if (!better) return finish(std::move(result), false);
+    *log << "     extended precision: " << tried.str() << (better ? " (kept)" : " (the double result is kept)") << '\n';
+  if (!better) {
+    result.info.message += " (extended precision tried: " + tried.str() + ")";
+    return finish(std::move(result), false);
+  }
   extended.info.message += " (in extended precision; in double: " + result.info.message + ")";
   return finish(std::move(extended), true);
 }

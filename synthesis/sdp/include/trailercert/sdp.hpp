@@ -95,10 +95,13 @@ enum class LinearSolver { automatic, dense, sparse };  // Schur complement facto
 
 // Floating-point precision of the iterations (docs/sdp.md, "Extended precision").  Extended is
 // long double: x87 extended precision on x86-64 (a 64-bit significand against double's 53), on
-// Eigen's kernels and dense Schur complements only, about ten times the time of double.
+// Eigen's kernels and dense Schur complements only, 5–30 times the time of double.
 enum class Precision {
   automatic,  // double; solved again in extended precision when that ends short of the tolerance
-              // (solved-inaccurate, numerical-error) and the problem is small (extended_max_work)
+              // (solved-inaccurate, numerical-error; not at the iteration or time limit) and the
+              // problem is small (extended_max_work).  Of the two results the one with the
+              // smaller largest DIMACS error (both evaluated in extended precision) is returned;
+              // an infeasibility found only by the retry is not taken.
   standard,   // double only
   extended,   // extended only
 };
@@ -121,7 +124,8 @@ struct Settings {
   int hkm_order = 64;
   Precision precision = Precision::automatic;
   // automatic: the largest problem solved again in extended precision, in estimated multiply–adds
-  // of one iteration, m³ + Σ over the PSD blocks of (m²n² + n³) (m variables, blocks of order n):
+  // of one iteration, m³ + Σ over the PSD blocks of (m²n² + n³) + m²·(LP block size) (m
+  // variables, blocks of order n):
   // 2e7, a second or so in extended precision.  SDPLIB's hinf problems are 1.7e4.
   double extended_max_work = 2e7;
   int verbosity = 0;                   // 0 silent, 1 a line per iteration on the log stream
@@ -161,11 +165,12 @@ struct Info {
   // The six DIMACS errors, CSDP's normalization (1 + max-norm), in order: dual-equality
   // infeasibility, λmin(Y), LMI residual, λmin(Z), objective gap, complementarity ⟨Z,Y⟩.
   std::array<double, 6> dimacs{};
-  int iterations = 0;
-  double seconds = 0.0;           // wall time of solve()
+  int iterations = 0;             // of the solve whose result this is (Settings::precision)
+  double seconds = 0.0;           // wall time of solve(), a retry in extended precision included
   double schur_seconds = 0.0;     // forming the Schur complement
   double factor_seconds = 0.0;    // factoring and solving it
-  double step_seconds = 0.0;      // scaling, directions, step lengths, Cholesky checks
+  double step_seconds = 0.0;      // scaling, directions, step lengths, Cholesky checks (the
+                                  // three phases: of the solve whose result this is)
   bool sparse_schur = false;      // CHOLMOD was used
   bool extended_precision = false;  // the result is the extended-precision solve's (Settings::precision)
   std::string message;            // why it stopped, in words
