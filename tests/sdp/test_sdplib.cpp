@@ -44,9 +44,9 @@ std::vector<Row> table() {
 // loose for builds whose rounding differs but catches a fall back to 5e-5.  hinf2 and hinf3
 // reach 5.6e-7 and 6.7e-7 since a failed end game is abandoned (8.0e-6 and 2.6e-6 before); their
 // bounds stay, for the same reason.  Since the extended-precision retry (Settings::precision,
-// docs/sdp.md) hinf2, hinf3 and hinf8 meet 1e-7 (3.3e-9, 1.1e-8, 3.5e-8) and are held to it;
-// hinf1 (7.9e-9 now), hinf4 (7.1e-8), hinf5 (1.6e-7), hinf6 (4.2e-6) and hinf7 (9.2e-7) keep
-// room for rounding.
+// docs/sdp.md) hinf2, hinf3 and hinf8 meet 1e-7 (3.9e-9, 2.6e-8, 1.8e-8) and are held to it;
+// hinf1 (7.7e-9 now), hinf4 (6.4e-8), hinf5 (2.0e-7), hinf6 (8.6e-8) and hinf7 (1.5e-6, its
+// double result) keep room for rounding.
 const std::map<std::string, double>& shortfalls() {
   static const std::map<std::string, double> m = {
       {"hinf1", 5e-6}, {"hinf4", 5e-7}, {"hinf5", 2e-6}, {"hinf6", 5e-5},

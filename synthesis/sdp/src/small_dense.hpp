@@ -71,6 +71,14 @@ Real jacobi_min_eigenvalue(Eigen::Matrix<Real, N, N> A) {
 // right singular vectors and sigma the singular values (unsorted).  Rotations act on columns
 // only, which keeps the small singular values to high relative accuracy (Demmel–Veselić) at a
 // fraction of the two-sided JacobiSVD's cost for 2×2..8×8 — the NT scaling of every small block.
+// The rotation test of one_sided_jacobi_svd: a pair of columns counts as orthogonal once
+// |γ| ≤ tol·√(αβ).  1e-15 in double (4.5 of its ulps).  In extended precision 1.25e-16, not 4.5
+// of its own ulps: x87 rotations of the ill-conditioned hinf blocks do not get there, and the
+// sweeps ran to their cap of 40 (about 100 000 instructions per 5×5 SVD against 14 000 with
+// 1.25e-16; tdt-backward-box-1024 in extended precision 1.28 → 0.79 s), while 1.25e-16 is still
+// below double's own rounding level.
+inline constexpr Real kJacobiOrthogonality = kSystemLibraries ? Real(1e-15) : Real(1.25e-16);
+
 template <int N>
 void one_sided_jacobi_svd(Eigen::Matrix<Real, N, N>& B, Eigen::Matrix<Real, N, N>& V,
                           Eigen::Matrix<Real, N, 1>& sigma) {
@@ -81,7 +89,7 @@ void one_sided_jacobi_svd(Eigen::Matrix<Real, N, N>& B, Eigen::Matrix<Real, N, N
       for (int q = p + 1; q < N; ++q) {
         const Real alpha = B.col(p).squaredNorm(), beta = B.col(q).squaredNorm();
         const Real gamma = B.col(p).dot(B.col(q));
-        if (!(std::fabs(gamma) > 1e-15 * kRoundingScale * std::sqrt(alpha * beta))) continue;
+        if (!(std::fabs(gamma) > kJacobiOrthogonality * std::sqrt(alpha * beta))) continue;
         rotated = true;
         const Real zeta = (beta - alpha) / (2.0 * gamma);
         const Real t = (zeta >= 0 ? 1.0 : -1.0) / (std::fabs(zeta) + std::sqrt(1.0 + zeta * zeta));
