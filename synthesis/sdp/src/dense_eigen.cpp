@@ -8,6 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "block_kernels.hpp"  // symmetrize_in_place
 #include "dense_lapack.hpp"
 
 TRAILERCERT_SDP_DETAIL_BEGIN
@@ -19,11 +20,6 @@ using Matrix = RealMatrix;
 // The LAPACK versions' checks of the shapes, with the same messages.
 void require(bool shapes_match, const char* what) {
   if (!shapes_match) throw std::invalid_argument(std::string("sdp: ") + what + " with mismatched sizes");
-}
-
-void symmetrize(MatRef out) {
-  for (Eigen::Index j = 0; j < out.cols(); ++j)
-    for (Eigen::Index i = j + 1; i < out.rows(); ++i) out(i, j) = out(j, i) = Real(0.5) * (out(i, j) + out(j, i));
 }
 }  // namespace
 
@@ -42,7 +38,7 @@ void gram(ConstMatRef a, bool transpose, MatRef out) {
   require(out.rows() == n && out.cols() == n, "gram");
   if (transpose) out.noalias() = a.transpose() * a;
   else out.noalias() = a * a.transpose();
-  symmetrize(out);
+  symmetrize_in_place(out);
 }
 
 void congruence_transposed(ConstMatRef r, ConstMatRef x, MatRef out) {
@@ -50,7 +46,7 @@ void congruence_transposed(ConstMatRef r, ConstMatRef x, MatRef out) {
           "congruence");
   const Matrix xr = x.selfadjointView<Eigen::Lower>() * r;
   out.noalias() = r.transpose() * xr;
-  symmetrize(out);
+  symmetrize_in_place(out);
 }
 
 void congruence(ConstMatRef r, ConstMatRef x, MatRef out) {
@@ -58,7 +54,7 @@ void congruence(ConstMatRef r, ConstMatRef x, MatRef out) {
           "congruence");
   const Matrix xrt = x.selfadjointView<Eigen::Lower>() * r.transpose();
   out.noalias() = r * xrt;
-  symmetrize(out);
+  symmetrize_in_place(out);
 }
 
 bool cholesky(MatRef a) {  // column by column in the lower triangle; the strict upper one untouched
@@ -109,7 +105,7 @@ bool cholesky_inverse(ConstMatRef l, MatRef out) {
   Matrix inverse = Matrix::Identity(n, n);  // L⁻¹, then L⁻ᵀ L⁻¹
   l.triangularView<Eigen::Lower>().solveInPlace(inverse);
   out.noalias() = inverse.transpose() * inverse;
-  symmetrize(out);
+  symmetrize_in_place(out);
   return true;
 }
 

@@ -164,6 +164,14 @@ std::array<double, 6> dimacs_of_result(const Problem& problem, const Solution& s
   return out;
 }
 
+// The largest of the six errors; a non-finite one counts as ∞ (std::max would skip a NaN, and
+// a NaN error would then pass for a met tolerance).
+double largest_error(const std::array<double, 6>& dimacs) {
+  double w = 0;
+  for (double e : dimacs) w = std::isfinite(e) ? std::max(w, std::fabs(e)) : std::numeric_limits<double>::infinity();
+  return w;
+}
+
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
@@ -1344,8 +1352,7 @@ void Solver::fill_result(Result& r, Status status, const std::string& message) {
     if (e.matrix == 0) f0y += (e.row == e.col ? 1.0 : 2.0) * e.value * sol.Y[static_cast<std::size_t>(e.block)](e.row, e.col);
   info.dual_objective = f0y;
   // A best iterate that meets the tolerance after all (e.g. at the iteration limit) is solved.
-  double worst = 0;
-  for (double e : info.dimacs) worst = std::max(worst, std::fabs(e));
+  const double worst = largest_error(info.dimacs);
   if (status == Status::solved && worst > settings_.tolerance)
     status = worst <= settings_.inaccurate_tolerance ? Status::solved_inaccurate : Status::numerical_error;
   if ((status == Status::numerical_error || status == Status::max_iterations || status == Status::time_limit ||
@@ -1693,12 +1700,9 @@ Result solve(const Problem& problem, const Settings& settings, std::ostream* log
   if (log && settings.verbosity > 0)
     *log << "     " << to_string(result.info.status) << " in double precision: solving again in extended precision\n";
   // The largest error, by the extended evaluator for both results (the double one's own
-  // errors, evaluated in double, carry that evaluation's rounding); not finite counts as ∞.
+  // errors, evaluated in double, carry that evaluation's rounding).
   auto worst = [&](const Solution& solution) {
-    double w = 0;
-    for (double e : detail::extended::dimacs_in_precision(problem, solution))
-      w = std::isfinite(e) ? std::max(w, std::fabs(e)) : std::numeric_limits<double>::infinity();
-    return w;
+    return largest_error(detail::extended::dimacs_in_precision(problem, solution));
   };
   Result extended;
   try {
