@@ -9,6 +9,7 @@
 #include <random>
 #include <tuple>
 
+#include "iterate.hpp"  // the two precisions' entry points (src/)
 #include "sdp_test_support.hpp"
 #include "trailercert/sdp.hpp"
 
@@ -135,9 +136,9 @@ TEST(SdpSolver, ExtendedPrecisionReachesThePlantedOptimum) {
 
 // Precision::automatic with a tolerance that neither precision can meet (1e-17: the returned
 // solution is double): the double solve ends short of it, the problem is small, so it is solved
-// again in extended precision, and whichever result has the smaller errors is returned — never
-// a worse one than double alone.  With no work allowed for the retry (extended_max_work = 0) the
-// result is the double one, as with precision standard.
+// again in extended precision from the double run's checkpoint, and whichever result has the
+// smaller errors is returned — never a worse one than double alone.  With no work allowed for
+// the retry (extended_max_work = 0) the result is the double one, as with precision standard.
 TEST(SdpSolver, ExtendedPrecisionTakesOverWhereDoubleFallsShort) {
   Planted t = planted(5, {4, 3, 6}, 5, 12);
   Settings s;
@@ -149,22 +150,66 @@ TEST(SdpSolver, ExtendedPrecisionTakesOverWhereDoubleFallsShort) {
   s.precision = Precision::extended;
   const Result e = solve(t.problem, s);
   EXPECT_TRUE(e.info.extended_precision);
-  // On this problem extended precision ends closer to the optimum (1.8e-16 against 4.8e-16).
+  // On this problem extended precision ends closer to the optimum.
   EXPECT_LE(worst(e.info), worst(d.info));
   s.precision = Precision::automatic;
   s.verbosity = 1;
   std::ostringstream log;
   const Result r = solve(t.problem, s, &log);
-  EXPECT_NE(log.str().find("solving again in extended precision"), std::string::npos) << log.str();
-  EXPECT_EQ(r.info.extended_precision, worst(e.info) < worst(d.info));
-  EXPECT_EQ(r.info.dimacs, r.info.extended_precision ? e.info.dimacs : d.info.dimacs);
+  EXPECT_NE(log.str().find("solving again in extended precision, from iteration "), std::string::npos) << log.str();
   EXPECT_LE(worst(r.info), worst(d.info));
+  if (r.info.extended_precision) {
+    EXPECT_NE(r.info.message.find("in extended precision; in double: "), std::string::npos) << r.info.message;
+  } else {
+    EXPECT_EQ(r.info.dimacs, d.info.dimacs);
+    EXPECT_NE(r.info.message.find("extended precision tried: "), std::string::npos) << r.info.message;
+  }
   EXPECT_NE(r.info.FullReport().find(r.info.extended_precision ? "extended (long double)" : "double"), std::string::npos);
   s.verbosity = 0;
   s.extended_max_work = 0;
   const Result none = solve(t.problem, s);
   EXPECT_FALSE(none.info.extended_precision);
   EXPECT_EQ(none.info.dimacs, d.info.dimacs);
+}
+
+// The retry's warm start (src/iterate.hpp), through the two builds' entry points: the double
+// solve records its first iterate with errors ≤ 1e-5; the extended solve started there reaches
+// the planted optimum in fewer iterations of its own than from scratch, its count going on from
+// the checkpoint's.  A start that does not fit (a block not positive definite, a wrong size) is
+// not used: the solve is then the one from scratch, iteration for iteration.
+TEST(SdpSolver, TheExtendedRetryStartsFromTheDoubleCheckpoint) {
+  Planted t = planted(31, {20, 12, 5, 1}, 3, 10);
+  const Settings s;
+  detail::Iterate checkpoint;
+  const Result d = detail::standard::solve_in_precision(t.problem, s, nullptr, nullptr, &checkpoint);
+  expect_planted_optimum(t, d);
+  ASSERT_GT(checkpoint.iteration, 0);
+  EXPECT_LT(checkpoint.iteration, d.info.iterations);
+  EXPECT_LE(checkpoint.err, 1e-5);
+  EXPECT_EQ(checkpoint.Y.size(), 4u);
+  EXPECT_EQ(checkpoint.lp_y.size(), 3);
+
+  const Result scratch = detail::extended::solve_in_precision(t.problem, s, nullptr, nullptr, nullptr);
+  expect_planted_optimum(t, scratch);
+  const Result warm = detail::extended::solve_in_precision(t.problem, s, nullptr, &checkpoint, nullptr);
+  expect_planted_optimum(t, warm);
+  EXPECT_GT(warm.info.iterations, checkpoint.iteration);
+  EXPECT_LT(warm.info.iterations - checkpoint.iteration, scratch.info.iterations);
+
+  auto expect_from_scratch = [&](const detail::Iterate& bad) {
+    const Result r = detail::extended::solve_in_precision(t.problem, s, nullptr, &bad, nullptr);
+    EXPECT_EQ(r.info.iterations, scratch.info.iterations);
+    EXPECT_EQ(r.info.dimacs, scratch.info.dimacs);
+  };
+  detail::Iterate indefinite = checkpoint;
+  indefinite.Z[1](3, 3) = -1;
+  expect_from_scratch(indefinite);
+  detail::Iterate short_x = checkpoint;
+  short_x.x.conservativeResize(9);
+  expect_from_scratch(short_x);
+  detail::Iterate no_lp = checkpoint;
+  no_lp.lp_z.resize(0);
+  expect_from_scratch(no_lp);
 }
 
 // Blocks of order 64 and above take the BLAS/LAPACK route (src/dense_lapack.hpp), 63 Eigen's

@@ -21,6 +21,7 @@
 #include "block_terms.hpp"
 #include "dense_lapack.hpp"
 #include "entry_order.hpp"
+#include "iterate.hpp"
 #include "schur.hpp"
 #include "small_dense.hpp"
 #include "trailercert/sdp.hpp"
@@ -287,6 +288,13 @@ constexpr int kStallIterations = 5;
 // game (run()); above it, the iterate is too far from the optimum for a frozen τ.
 constexpr Real kLostDirectionEndGame = 1e-3;
 
+// The largest normalized error of the iterate recorded for a retry in extended precision
+// (record_checkpoint, iterate.hpp): two decades above the 1e-7 where the double runs that need
+// the retry lose their digits (hinf: the errors stall or grow from 1e-7 to 1e-8 on).  On SDPLIB's
+// hinf problems the retry from there takes 30 % less time than from scratch; the errors it
+// ends at differ as any rounding-level change makes them differ on these problems (docs/sdp.md).
+constexpr Real kCheckpointError = 1e-5;
+
 // Variables from which the automatic choice considers the sparse Schur factorization (Settings).
 constexpr int kSparseSchurVariables = 200;
 
@@ -333,12 +341,17 @@ struct EndGameStart {
 
 class Solver {
  public:
-  Solver(const Problem& p, const Settings& s, std::ostream* log) : problem_(p), settings_(s), log_(log) {}
+  // start: the iterate to begin at instead of initial_point() (the retry's warm start); checkpoint:
+  // where to record the first iterate accurate enough to be one (kCheckpointError).  Either may be null.
+  Solver(const Problem& p, const Settings& s, std::ostream* log, const Iterate* start, Iterate* checkpoint)
+      : problem_(p), settings_(s), log_(log), start_(start), checkpoint_(checkpoint) {}
   Result run();
 
  private:
   void setup();
   void initial_point();
+  bool start_from(const Iterate& start);
+  void record_checkpoint(int iteration, Real err);
   void residuals();
   void scaling();
   void assemble_schur();
@@ -363,6 +376,10 @@ class Solver {
   const Problem& problem_;
   const Settings& settings_;
   std::ostream* log_;
+  const Iterate* start_;
+  Iterate* checkpoint_;
+  bool checkpoint_recorded_ = false;
+  int first_iteration_ = 0;  // the iteration counter's start: the warm start's own iteration
   int m_ = 0;
   Real nu_ = 0;  // barrier parameter: total order of the cones
   std::vector<PsdBlock> psd_;
@@ -538,8 +555,8 @@ void Solver::setup() {
     }
   }
 
-  initial_point();
   x_ = Vec::Zero(m_);
+  if (!start_ || !start_from(*start_)) initial_point();
   c_norm_ = m_ > 0 ? problem_.c.lpNorm<Eigen::Infinity>() : 0.0;
   for (const Entry& e : problem_.entries)
     if (e.matrix == 0) f0_norm_ = std::max<Real>(f0_norm_, std::fabs(e.value));
@@ -611,6 +628,57 @@ void Solver::initial_point() {
   }
   tau_ = 1.0;
   kappa_ = count > 0 ? sum / count : 1.0;
+}
+
+// The warm start (Iterate): the other precision's iterate, converted to this one, with its
+// factors computed here.  False when it does not fit the problem or a block is not positive
+// definite in this precision; then initial_point() sets everything this sets.
+bool Solver::start_from(const Iterate& start) {
+  if (start.x.size() != m_ || start.Y.size() != psd_.size() || start.Z.size() != psd_.size() ||
+      start.lp_y.size() != lp_.n || start.lp_z.size() != lp_.n || !(start.tau > 0) || !(start.kappa > 0))
+    return false;
+  for (std::size_t k = 0; k < psd_.size(); ++k) {
+    PsdBlock& b = psd_[k];
+    if (start.Y[k].rows() != b.n || start.Y[k].cols() != b.n || start.Z[k].rows() != b.n || start.Z[k].cols() != b.n)
+      return false;
+    b.Y = start.Y[k].cast<Real>();
+    b.Z = start.Z[k].cast<Real>();
+    Eigen::LLT<Mat> ly(b.Y), lz(b.Z);
+    if (ly.info() != Eigen::Success || lz.info() != Eigen::Success) return false;
+    b.Ly = ly.matrixL();
+    b.Lz = lz.matrixL();
+    // Λ comes from scaling(), which writes it in place for 1×1 blocks; there is no previous Λ
+    // to choose the large blocks' eigensolver by.
+    b.lambda = Vec::Ones(b.n);
+    b.spread_unknown = true;
+  }
+  if ((start.lp_y.array() <= 0).any() || (start.lp_z.array() <= 0).any()) return false;
+  lp_.y = start.lp_y.cast<Real>();
+  lp_.z = start.lp_z.cast<Real>();
+  x_ = start.x.cast<Real>();
+  tau_ = start.tau;
+  kappa_ = start.kappa;
+  first_iteration_ = start.iteration;
+  return true;
+}
+
+// The checkpoint for a retry in extended precision: the first iterate outside the end game
+// whose largest error is at most kCheckpointError.  Double's directions are still accurate
+// there; the digits it lacks are lost later, nearer the optimum, and the iterations up to it
+// need not be repeated in the slower precision.
+void Solver::record_checkpoint(int iteration, Real err) {
+  if (!checkpoint_ || checkpoint_recorded_ || fixed_tau_ || !(err <= kCheckpointError)) return;
+  checkpoint_recorded_ = true;
+  Iterate& c = *checkpoint_;
+  c.x = x_.template cast<double>();
+  c.Y.clear(), c.Z.clear();
+  for (const auto& b : psd_) c.Y.push_back(b.Y.template cast<double>()), c.Z.push_back(b.Z.template cast<double>());
+  c.lp_y = lp_.y.template cast<double>();
+  c.lp_z = lp_.z.template cast<double>();
+  c.tau = static_cast<double>(tau_);
+  c.kappa = static_cast<double>(kappa_);
+  c.iteration = iteration;
+  c.err = static_cast<double>(err);
 }
 
 // Residuals, objectives and the normalized DIMACS-style errors of the current iterate.
@@ -1374,7 +1442,7 @@ Result Solver::run() {
   setup();
   Status status = Status::max_iterations;
   std::string message = "the iteration limit was reached";
-  int iter = 0;
+  int iter = first_iteration_;
   int stalls = 0;
   Real previous_err = std::numeric_limits<Real>::infinity();
   Real previous_tau = 0;
@@ -1401,6 +1469,7 @@ Result Solver::run() {
     residuals();
     const Real err = std::max({err1_, err3_, std::fabs(err5_), err6_});
     save_best(err);
+    record_checkpoint(iter, err);
     if (log_ && settings_.verbosity > 0) {
       *log_ << std::setw(3) << iter << std::scientific << std::setprecision(8) << std::setw(16) << pobj_
             << std::setw(16) << dobj_ << std::setprecision(2) << std::setw(10) << err1_ << std::setw(10) << err3_
@@ -1622,8 +1691,9 @@ Result Solver::run() {
 
 namespace detail {
 inline namespace TRAILERCERT_SDP_PRECISION {  // this build's solve (real.hpp)
-Result solve_in_precision(const Problem& problem, const Settings& settings, std::ostream* log) {
-  Solver solver(problem, settings, log);
+Result solve_in_precision(const Problem& problem, const Settings& settings, std::ostream* log, const Iterate* start,
+                          Iterate* checkpoint) {
+  Solver solver(problem, settings, log, start, checkpoint);
   return solver.run();
 }
 // The DIMACS errors of a (double) solution evaluated in this build's precision: solve() scores
@@ -1635,13 +1705,6 @@ std::array<double, 6> dimacs_in_precision(const Problem& problem, const Solution
 }  // namespace detail
 
 #ifndef TRAILERCERT_SDP_EXTENDED
-namespace detail {
-inline namespace extended {  // the same function of the extended-precision build (real.hpp)
-Result solve_in_precision(const Problem& problem, const Settings& settings, std::ostream* log);
-std::array<double, 6> dimacs_in_precision(const Problem& problem, const Solution& solution);
-}
-}  // namespace detail
-
 namespace {
 // Settings::extended_max_work's estimate: m³ + Σ (m²n² + n³) over the PSD blocks, + m²·(LP size).
 double extended_precision_work(const Problem& problem) {
@@ -1681,24 +1744,31 @@ Result solve(const Problem& problem, const Settings& settings, std::ostream* log
     r.info.seconds = seconds_since(start);
     return r;
   };
-  if (settings.precision == Precision::extended) return finish(detail::extended::solve_in_precision(problem, settings, log), true);
-  Result result = detail::standard::solve_in_precision(problem, settings, log);
+  if (settings.precision == Precision::extended)
+    return finish(detail::extended::solve_in_precision(problem, settings, log, nullptr, nullptr), true);
+  // A checkpoint only where a retry may follow: it holds a copy of the iterate.
+  const bool may_retry =
+      settings.precision == Precision::automatic && extended_precision_work(problem) <= settings.extended_max_work;
+  detail::Iterate checkpoint;
+  Result result = detail::standard::solve_in_precision(problem, settings, log, nullptr, may_retry ? &checkpoint : nullptr);
   // Short of the tolerance by the arithmetic, not by a limit the caller set: an iteration limit
   // can end as solved-inaccurate too (the best iterate's errors decide the status).
   const bool short_of_tolerance =
       (result.info.status == Status::solved_inaccurate || result.info.status == Status::numerical_error) &&
       result.info.iterations < settings.max_iterations;
-  if (settings.precision == Precision::standard || !short_of_tolerance ||
-      extended_precision_work(problem) > settings.extended_max_work)
-    return finish(std::move(result), false);
+  if (!may_retry || !short_of_tolerance) return finish(std::move(result), false);
   // The retry gets what is left of the time limit (none left: the double result stands).
   Settings again = settings;
   if (settings.time_limit_seconds > 0) {
     again.time_limit_seconds = settings.time_limit_seconds - seconds_since(start);
     if (!(again.time_limit_seconds > 0)) return finish(std::move(result), false);
   }
-  if (log && settings.verbosity > 0)
-    *log << "     " << to_string(result.info.status) << " in double precision: solving again in extended precision\n";
+  const detail::Iterate* warm = checkpoint.iteration >= 0 ? &checkpoint : nullptr;
+  if (log && settings.verbosity > 0) {
+    *log << "     " << to_string(result.info.status) << " in double precision: solving again in extended precision";
+    if (warm) *log << ", from iteration " << warm->iteration << " (largest error " << warm->err << ")";
+    *log << '\n';
+  }
   // The largest error, by the extended evaluator for both results (the double one's own
   // errors, evaluated in double, carry that evaluation's rounding).
   auto worst = [&](const Solution& solution) {
@@ -1706,7 +1776,7 @@ Result solve(const Problem& problem, const Settings& settings, std::ostream* log
   };
   Result extended;
   try {
-    extended = detail::extended::solve_in_precision(problem, again, log);
+    extended = detail::extended::solve_in_precision(problem, again, log, warm, nullptr);
   } catch (const std::exception& e) {  // e.g. bad_alloc: long double doubles the iterate's memory
     result.info.message += std::string(" (extended precision failed: ") + e.what() + ")";
     return finish(std::move(result), false);

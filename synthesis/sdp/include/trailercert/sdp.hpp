@@ -99,7 +99,8 @@ enum class LinearSolver { automatic, dense, sparse };  // Schur complement facto
 enum class Precision {
   automatic,  // double; solved again in extended precision when that ends short of the tolerance
               // (solved-inaccurate, numerical-error; not at the iteration or time limit) and the
-              // problem is small (extended_max_work).  Of the two results the one with the
+              // problem is small (extended_max_work), from the double run's first iterate with
+              // errors <= 1e-5 (from scratch without one).  Of the two results the one with the
               // smaller largest DIMACS error (both evaluated in extended precision) is returned;
               // an infeasibility found only by the retry is not taken.
   standard,   // double only
@@ -165,7 +166,8 @@ struct Info {
   // The six DIMACS errors, CSDP's normalization (1 + max-norm), in order: dual-equality
   // infeasibility, λmin(Y), LMI residual, λmin(Z), objective gap, complementarity ⟨Z,Y⟩.
   std::array<double, 6> dimacs{};
-  int iterations = 0;             // of the solve whose result this is (Settings::precision)
+  int iterations = 0;             // of the solve whose result this is (Settings::precision; a
+                                  // retry counts the double iterations before its start too)
   double seconds = 0.0;           // wall time of solve(), a retry in extended precision included
   double schur_seconds = 0.0;     // forming the Schur complement
   double factor_seconds = 0.0;    // factoring and solving it
