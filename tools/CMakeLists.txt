@@ -115,6 +115,29 @@ if(TRAILERCERT_STATIC_SDP_TOOL AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT 
                           Threads::Threads ${CMAKE_DL_LIBS})
     target_link_options(trailercert-sdp PRIVATE -static-libstdc++ -static-libgcc LINKER:--as-needed)
     message(STATUS "trailercert-sdp: SuiteSparse, libgomp and libstdc++ linked statically")
+    # Code layout: the functions a solve runs, placed together (trailercert-sdp/order_sections.py
+    # says why and how hot-sections.txt is made): a small problem's run then holds about 1 MiB of
+    # code resident instead of 2.  Each function in a section of its own, ordered by gold.  The
+    # code itself is the same; only its addresses change.
+    option(TRAILERCERT_ORDER_SDP_TOOL "Lay out trailercert-sdp's code by tools/trailercert-sdp/hot-sections.txt (gold)" ON)
+    if(TRAILERCERT_ORDER_SDP_TOOL)
+      include(CheckLinkerFlag)
+      check_linker_flag(CXX "-fuse-ld=gold" TRAILERCERT_HAS_GOLD)
+      if(TRAILERCERT_HAS_GOLD)
+        set(hot_sections "${CMAKE_CURRENT_SOURCE_DIR}/trailercert-sdp/hot-sections.txt")
+        foreach(target trailercert_sdp trailercert_sdp_extended trailercert-sdp ${eager_libraries})
+          if(TARGET ${target})
+            target_compile_options(${target} PRIVATE -ffunction-sections)
+          endif()
+        endforeach()
+        target_link_options(trailercert-sdp PRIVATE -fuse-ld=gold "LINKER:--section-ordering-file=${hot_sections}")
+        set_property(TARGET trailercert-sdp APPEND PROPERTY LINK_DEPENDS "${hot_sections}")
+        set_property(GLOBAL PROPERTY TRAILERCERT_SDP_TOOL_HOT_SECTIONS "${hot_sections}")  # tests/cli checks the layout
+        message(STATUS "trailercert-sdp: code laid out by ${hot_sections}")
+      else()
+        message(STATUS "trailercert-sdp: no gold linker; code in the usual order")
+      endif()
+    endif()
     set_property(GLOBAL PROPERTY TRAILERCERT_SDP_TOOL_STATIC ON)  # tests/cli checks the result
   else()
     message(STATUS "trailercert-sdp: the SuiteSparse archives, METIS or libgomp.a not found; linked against the shared libraries")

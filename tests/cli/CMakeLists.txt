@@ -30,6 +30,16 @@ if(sdp_tool_static)
     COMMAND sh -c "[ -x \"$1\" ] || exit 1; ldd \"$1\" | grep -E 'cholmod|amd|suitesparse|libstdc|libgomp' && exit 1; exit 0" sh $<TARGET_FILE:trailercert-sdp>)
   set_tests_properties(SdpExecutable.LoadsNoSharedSuiteSparseOrCxxRuntime PROPERTIES LABELS "cli")
 endif()
+# Its code laid out by tools/trailercert-sdp/hot-sections.txt (TRAILERCERT_ORDER_SDP_TOOL): the
+# listed functions together and in the listed order in the binary.
+get_property(sdp_tool_hot_sections GLOBAL PROPERTY TRAILERCERT_SDP_TOOL_HOT_SECTIONS)
+if(sdp_tool_hot_sections)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME SdpExecutable.LaysOutItsCodeByTheHotSectionList
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_code_layout.py $<TARGET_FILE:trailercert-sdp>
+            ${sdp_tool_hot_sections})
+  set_tests_properties(SdpExecutable.LaysOutItsCodeByTheHotSectionList PROPERTIES LABELS "fast;cli")
+endif()
 # BLAS, LAPACK and METIS bound lazily (tools/trailercert-sdp/lazy_libraries.cpp): none of them
 # loaded at start-up, and the trampolines, linked as in the tool, forward to the real routines.
 get_property(sdp_tool_lazy GLOBAL PROPERTY TRAILERCERT_SDP_TOOL_LAZY)
