@@ -114,7 +114,7 @@ Settings with_precision(Precision precision) {
 // The extended-precision build (src/real.hpp) on its own: the planted optimum on every kind of
 // block (a fixed size, svec, Eigen's dynamic kernels, the LP block), to the same bounds as the
 // double build; the result says which build produced it.  (Its blocks of order 64 and above
-// run the same Eigen kernels as these, with the HKM direction, forced here from order 12; a
+// run the same Eigen kernels as these, with the HKM direction as from order 48, forced here from order 12; a
 // 70×70 block took 36 s in the sanitizer build.)
 TEST(SdpSolver, ExtendedPrecisionReachesThePlantedOptimum) {
   Planted t = planted(31, {20, 12, 5, 1}, 3, 10);
@@ -219,12 +219,12 @@ TEST(SdpSolver, LargeBlocksOnBothRoutesReachThePlantedOptimum) {
   expect_planted_optimum(t, solve(t.problem));
 }
 
-// The HKM direction (Settings::hkm_order; by default for blocks of order 64 and above, as in the
+// The HKM direction (Settings::hkm_order; by default for blocks of order 48 and above, as in the
 // test above) on every kind of block: forced down to order 1, where it also meets the svec blocks
 // and the fixed-size kernels of the NT end game it hands over to; the planted optimum either way.
 TEST(SdpSolver, TheHkmDirectionReachesThePlantedOptimum) {
   Planted t = planted(31, {70, 12, 5, 1}, 3, 10);
-  for (int order : {1, 9, 64, 0}) {
+  for (int order : {1, 9, 48, 0}) {
     SCOPED_TRACE(::testing::Message() << "hkm_order = " << order);
     const Result r = solve(t.problem, with_hkm_order(order));
     expect_planted_optimum(t, r);
@@ -355,7 +355,7 @@ TEST(SdpSolver, TheHkmDirectionMatchesNtOnMaxCut) {
   EXPECT_NEAR(hkm.info.primal_objective, nt.info.primal_objective, 1e-7 * (1 + std::fabs(nt.info.primal_objective)));
   EXPECT_LE(hkm.info.iterations, nt.info.iterations) << hkm_log.str() << nt_log.str();
   const std::string text = hkm_log.str();
-  EXPECT_NE(text.find("HKM direction on 1 block(s) of order >= 64"), std::string::npos) << text;
+  EXPECT_NE(text.find("HKM direction on 1 block(s) of order >= 48"), std::string::npos) << text;
   EXPECT_NE(text.find("end game: tau frozen"), std::string::npos) << text;
   EXPECT_NE(text.find("end game: NT direction on a block of order 90"), std::string::npos) << text;
   EXPECT_EQ(nt_log.str().find("HKM"), std::string::npos) << nt_log.str();

@@ -121,8 +121,9 @@ struct Settings {
   LinearSolver linear_solver = LinearSolver::automatic;
   double sparse_density_threshold = 0.2;  // automatic: CHOLMOD when the Schur pattern is sparser
   // PSD blocks of at least this order take the HKM direction instead of NT's until the end game
-  // (0: none, NT everywhere; docs/sdp.md).  64: where the blocks' kernels go to BLAS.
-  int hkm_order = 64;
+  // (0: none, NT everywhere; docs/sdp.md).  48: theta1's 50×50 block 17 % faster than with NT,
+  // generated max-cut and theta problems of order 48–60 10–35 %; below, NT's fewer iterations win.
+  int hkm_order = 48;
   Precision precision = Precision::automatic;
   // automatic: the largest problem solved again in extended precision, in estimated multiply–adds
   // of one iteration, m³ + Σ over the PSD blocks of (m²n² + n³) + m²·(LP block size) (m
