@@ -125,7 +125,9 @@ if(TRAILERCERT_STATIC_SDP_TOOL AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT 
       check_linker_flag(CXX "-fuse-ld=gold" TRAILERCERT_HAS_GOLD)
       if(TRAILERCERT_HAS_GOLD)
         set(hot_sections "${CMAKE_CURRENT_SOURCE_DIR}/trailercert-sdp/hot-sections.txt")
-        foreach(target trailercert_sdp trailercert_sdp_extended trailercert-sdp ${eager_libraries})
+        # The project's own code (the lazy trampolines only where they are built); BLAS and
+        # LAPACK, when linked as usual, are imported targets and compiled elsewhere.
+        foreach(target trailercert_sdp trailercert_sdp_extended trailercert-sdp trailercert_sdp_lazy_libraries)
           if(TARGET ${target})
             target_compile_options(${target} PRIVATE -ffunction-sections)
           endif()

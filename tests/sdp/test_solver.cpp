@@ -22,11 +22,12 @@ using testing::combine;
 using testing::inner_products;
 using testing::min_eigenvalue;
 
-double worst(const Info& info) {
+double worst_of(const std::array<double, 6>& dimacs) {
   double w = 0;
-  for (double e : info.dimacs) w = std::max(w, std::fabs(e));
+  for (double e : dimacs) w = std::max(w, std::fabs(e));
   return w;
 }
+double worst(const Info& info) { return worst_of(info.dimacs); }
 
 void add_dense(Problem& p, int matrix, int block, const MatrixXd& M) {
   for (int c = 0; c < M.cols(); ++c)
@@ -158,6 +159,17 @@ TEST(SdpSolver, ExtendedPrecisionTakesOverWhereDoubleFallsShort) {
   const Result r = solve(t.problem, s, &log);
   EXPECT_NE(log.str().find("solving again in extended precision, from iteration "), std::string::npos) << log.str();
   EXPECT_LE(worst(r.info), worst(d.info));
+  // The choice, as solve() makes it: the retry from the double run's checkpoint, both results
+  // scored by the extended evaluator.
+  detail::Iterate checkpoint;
+  s.verbosity = 0;
+  const Result again = detail::standard::solve_in_precision(t.problem, s, nullptr, nullptr, &checkpoint);
+  ASSERT_EQ(again.info.dimacs, d.info.dimacs);
+  ASSERT_GE(checkpoint.iteration, 0);
+  const Result warm = detail::extended::solve_in_precision(t.problem, s, nullptr, &checkpoint, nullptr);
+  auto scored = [&](const Result& x) { return worst_of(detail::extended::dimacs_in_precision(t.problem, x.solution)); };
+  EXPECT_EQ(r.info.extended_precision, scored(warm) < scored(d));
+  EXPECT_EQ(r.info.dimacs, r.info.extended_precision ? warm.info.dimacs : d.info.dimacs);
   if (r.info.extended_precision) {
     EXPECT_NE(r.info.message.find("in extended precision; in double: "), std::string::npos) << r.info.message;
   } else {
@@ -165,7 +177,6 @@ TEST(SdpSolver, ExtendedPrecisionTakesOverWhereDoubleFallsShort) {
     EXPECT_NE(r.info.message.find("extended precision tried: "), std::string::npos) << r.info.message;
   }
   EXPECT_NE(r.info.FullReport().find(r.info.extended_precision ? "extended (long double)" : "double"), std::string::npos);
-  s.verbosity = 0;
   s.extended_max_work = 0;
   const Result none = solve(t.problem, s);
   EXPECT_FALSE(none.info.extended_precision);
@@ -213,7 +224,8 @@ TEST(SdpSolver, TheExtendedRetryStartsFromTheDoubleCheckpoint) {
 }
 
 // Blocks of order 64 and above take the BLAS/LAPACK route (src/dense_lapack.hpp), 63 Eigen's
-// dynamic one: both in one problem, with the planted optimum to meet.
+// dynamic one: both in one problem, with the planted optimum to meet (both with the HKM direction
+// by default, and NT in the end game).
 TEST(SdpSolver, LargeBlocksOnBothRoutesReachThePlantedOptimum) {
   Planted t = planted(13, {70, 63}, 3, 8);
   expect_planted_optimum(t, solve(t.problem));
@@ -224,7 +236,7 @@ TEST(SdpSolver, LargeBlocksOnBothRoutesReachThePlantedOptimum) {
 // and the fixed-size kernels of the NT end game it hands over to; the planted optimum either way.
 TEST(SdpSolver, TheHkmDirectionReachesThePlantedOptimum) {
   Planted t = planted(31, {70, 12, 5, 1}, 3, 10);
-  for (int order : {1, 9, 48, 0}) {
+  for (int order : {1, 9, 64, 0}) {
     SCOPED_TRACE(::testing::Message() << "hkm_order = " << order);
     const Result r = solve(t.problem, with_hkm_order(order));
     expect_planted_optimum(t, r);

@@ -18,13 +18,16 @@ list for correctness, only the resident set does.  Regenerate after large change
 
     python3 tools/trailercert-sdp/order_sections.py --build build
 
-(it takes about two minutes on two cores; valgrind and nm must be installed).
+(it takes about two minutes on two cores; valgrind and nm must be installed).  gold is the
+linker for it on Debian 12 (binutils 2.40); GNU ld 2.43 and later read the same list
+(--section-ordering-file), and lld a list of symbols; without gold the tool links as usual.
 """
 import argparse
 import collections
 import glob
 import os
 import re
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -63,10 +66,15 @@ def executed_functions(profile, binary_name):
 
 
 def profile_run(exe, path, directory):
+    """The callgrind profile of one solve; exits with valgrind's message when the run failed
+    (a solve's own non-zero status, e.g. 3 for a problem short of the tolerance, is a run)."""
     out = os.path.join(directory, os.path.basename(path) + ".callgrind")
     env = dict(os.environ, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1")
-    subprocess.run(["valgrind", "--tool=callgrind", "--demangle=no", f"--callgrind-out-file={out}", exe, path,
-                    "--json"], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False)
+    p = subprocess.run(["valgrind", "--tool=callgrind", "--demangle=no", "--error-exitcode=99",
+                        f"--callgrind-out-file={out}", exe, path, "--json"], env=env, stdout=subprocess.DEVNULL,
+                       stderr=subprocess.PIPE, text=True, check=False)
+    if p.returncode == 99 or p.returncode < 0 or not os.path.exists(out):
+        sys.exit(f"order_sections: valgrind on {path} failed (exit {p.returncode}):\n{p.stderr[-2000:]}")
     return out
 
 
@@ -80,6 +88,11 @@ def main():
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
     args = ap.parse_args()
     exe = os.path.join(args.build, "tools", "trailercert-sdp")
+    for tool in ("valgrind", "nm"):
+        if not shutil.which(tool):
+            sys.exit(f"order_sections: {tool} is not installed")
+    if not os.access(exe, os.X_OK):
+        sys.exit(f"order_sections: no executable {exe} (build the target trailercert-sdp first)")
     files = sorted(glob.glob(os.path.join(args.shared, "data", "sdplib", "*.dat-s")) +
                    glob.glob(os.path.join(args.shared, "data", "lmi", "*.dat-s")))
     if not files:
@@ -87,7 +100,7 @@ def main():
     with tempfile.TemporaryDirectory() as directory:
         with ThreadPoolExecutor(args.jobs) as pool:
             profiles = list(pool.map(lambda f: profile_run(exe, f, directory), files))
-        runs = [executed_functions(p, os.path.basename(exe)) for p in profiles if os.path.exists(p)]
+        runs = [executed_functions(p, os.path.basename(exe)) for p in profiles]
     count, first = collections.Counter(), {}
     for run in runs:
         for name in run:
@@ -108,6 +121,11 @@ def main():
             if alias not in seen:
                 seen.add(alias)
                 lines.append(".text." + alias)
+    # A solve runs several hundred functions of the executable; far fewer means the profiles did
+    # not see it (another binary's name, stripped symbols): the old list is kept.
+    if len(lines) < 100 or any(len(run) < 50 for run in runs):
+        sys.exit(f"order_sections: only {len(lines)} sections from {len(runs)} runs "
+                 f"(fewest in one run: {min(map(len, runs))}); {args.out} left as it is")
     tmp = args.out + ".tmp"
     with open(tmp, "w") as f:
         f.write(HEADER + "\n".join(lines) + "\n")

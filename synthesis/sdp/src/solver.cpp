@@ -176,7 +176,14 @@ double largest_error(const std::array<double, 6>& dimacs) {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-using namespace detail;  // the block kernels and terms (block_kernels.hpp, block_terms.hpp)
+}  // namespace
+
+// The interior-point method itself, in this build's precision namespace (real.hpp): compiled
+// twice, its two copies must differ in name, not only in linkage, for the code layout of
+// trailercert-sdp (tools/trailercert-sdp/order_sections.py places sections by name).
+namespace detail {
+inline namespace TRAILERCERT_SDP_PRECISION {
+namespace {
 
 // A PSD block's terms (BlockTerms) and its share of the iteration.
 struct PsdBlock : BlockTerms {
@@ -631,28 +638,35 @@ void Solver::initial_point() {
 }
 
 // The warm start (Iterate): the other precision's iterate, converted to this one, with its
-// factors computed here.  False when it does not fit the problem or a block is not positive
-// definite in this precision; then initial_point() sets everything this sets.
+// factors computed here.  False, with nothing changed, when it does not fit the problem or a
+// block is not positive definite in this precision; initial_point() is used then.  What the
+// double run learnt after the checkpoint (an end game abandoned, a block switched to NT) is not
+// carried over: the retry finds its own way from there.
 bool Solver::start_from(const Iterate& start) {
   if (start.x.size() != m_ || start.Y.size() != psd_.size() || start.Z.size() != psd_.size() ||
-      start.lp_y.size() != lp_.n || start.lp_z.size() != lp_.n || !(start.tau > 0) || !(start.kappa > 0))
+      start.lp_y.size() != lp_.n || start.lp_z.size() != lp_.n || !(start.tau > 0) || !(start.kappa > 0) ||
+      (start.lp_y.array() <= 0).any() || (start.lp_z.array() <= 0).any())
     return false;
+  std::vector<Mat> Y, Z, Ly, Lz;
+  for (std::size_t k = 0; k < psd_.size(); ++k) {
+    const Eigen::Index n = psd_[k].n;
+    if (start.Y[k].rows() != n || start.Y[k].cols() != n || start.Z[k].rows() != n || start.Z[k].cols() != n)
+      return false;
+    Y.push_back(start.Y[k].cast<Real>());
+    Z.push_back(start.Z[k].cast<Real>());
+    Eigen::LLT<Mat> ly(Y.back()), lz(Z.back());
+    if (ly.info() != Eigen::Success || lz.info() != Eigen::Success) return false;
+    Ly.push_back(ly.matrixL());
+    Lz.push_back(lz.matrixL());
+  }
   for (std::size_t k = 0; k < psd_.size(); ++k) {
     PsdBlock& b = psd_[k];
-    if (start.Y[k].rows() != b.n || start.Y[k].cols() != b.n || start.Z[k].rows() != b.n || start.Z[k].cols() != b.n)
-      return false;
-    b.Y = start.Y[k].cast<Real>();
-    b.Z = start.Z[k].cast<Real>();
-    Eigen::LLT<Mat> ly(b.Y), lz(b.Z);
-    if (ly.info() != Eigen::Success || lz.info() != Eigen::Success) return false;
-    b.Ly = ly.matrixL();
-    b.Lz = lz.matrixL();
+    b.Y = std::move(Y[k]), b.Z = std::move(Z[k]), b.Ly = std::move(Ly[k]), b.Lz = std::move(Lz[k]);
     // Λ comes from scaling(), which writes it in place for 1×1 blocks; there is no previous Λ
     // to choose the large blocks' eigensolver by.
     b.lambda = Vec::Ones(b.n);
     b.spread_unknown = true;
   }
-  if ((start.lp_y.array() <= 0).any() || (start.lp_z.array() <= 0).any()) return false;
   lp_.y = start.lp_y.cast<Real>();
   lp_.z = start.lp_z.cast<Real>();
   x_ = start.x.cast<Real>();
@@ -1688,6 +1702,8 @@ Result Solver::run() {
 }
 
 }  // namespace
+}  // namespace TRAILERCERT_SDP_PRECISION
+}  // namespace detail
 
 namespace detail {
 inline namespace TRAILERCERT_SDP_PRECISION {  // this build's solve (real.hpp)
