@@ -27,9 +27,9 @@ struct Iterate {
 
 // solve() in one precision.  start: the iterate to begin at (its iteration count included)
 // instead of the usual starting point, which is used when start is null or does not fit (a size
-// that differs, a block that is not positive definite in this precision).  checkpoint: where
-// to record the first iterate outside the end game whose largest error is at most 1e-5 (left as
-// it is if none is).  Both may be null.
+// that differs, a block that is not positive definite in this precision).  checkpoint: an
+// Iterate with iteration -1, where to record the first iterate outside the end game whose
+// largest error is at most 1e-5 (left as it is if none is, or if it holds one already).  Both may be null.
 // dimacs_in_precision: the DIMACS errors of a (double) solution evaluated in this precision.
 #define TRAILERCERT_SDP_ENTRY_POINTS                                                                              \
   Result solve_in_precision(const Problem& problem, const Settings& settings, std::ostream* log, const Iterate* start, \

@@ -9,6 +9,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <type_traits>
 
 TRAILERCERT_SDP_DETAIL_BEGIN
 
@@ -77,7 +78,7 @@ Real jacobi_min_eigenvalue(Eigen::Matrix<Real, N, N> A) {
 // sweeps ran to their cap of 40 (about 100 000 instructions per 5×5 SVD against 14 000 with
 // 1.25e-16; tdt-backward-box-1024 in extended precision 1.28 → 0.79 s), while 1.25e-16 is still
 // below double's own rounding level.
-inline constexpr Real kJacobiOrthogonality = kSystemLibraries ? Real(1e-15) : Real(1.25e-16);
+inline constexpr Real kJacobiOrthogonality = std::is_same_v<Real, double> ? Real(1e-15) : Real(1.25e-16);
 
 template <int N>
 void one_sided_jacobi_svd(Eigen::Matrix<Real, N, N>& B, Eigen::Matrix<Real, N, N>& V,

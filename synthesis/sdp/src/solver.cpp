@@ -385,7 +385,6 @@ class Solver {
   std::ostream* log_;
   const Iterate* start_;
   Iterate* checkpoint_;
-  bool checkpoint_recorded_ = false;
   int first_iteration_ = 0;  // the iteration counter's start: the warm start's own iteration
   int m_ = 0;
   Real nu_ = 0;  // barrier parameter: total order of the cones
@@ -681,8 +680,7 @@ bool Solver::start_from(const Iterate& start) {
 // there; the digits it lacks are lost later, nearer the optimum, and the iterations up to it
 // need not be repeated in the slower precision.
 void Solver::record_checkpoint(int iteration, Real err) {
-  if (!checkpoint_ || checkpoint_recorded_ || fixed_tau_ || !(err <= kCheckpointError)) return;
-  checkpoint_recorded_ = true;
+  if (!checkpoint_ || checkpoint_->iteration >= 0 || fixed_tau_ || !(err <= kCheckpointError)) return;
   Iterate& c = *checkpoint_;
   c.x = x_.template cast<double>();
   c.Y.clear(), c.Z.clear();
