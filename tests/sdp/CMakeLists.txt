@@ -1,10 +1,10 @@
 trailercert_add_test(test_sdp
   SOURCES test_sdpa_format.cpp test_solver.cpp test_dense_lapack.cpp test_small_dense.cpp test_block_terms.cpp
-          test_schur.cpp
+          test_schur.cpp test_facial_reduction.cpp
   LIBS trailercert::sdp
   LABELS "fast;sanitize"
   ENVIRONMENT OPENBLAS_NUM_THREADS=1)
-target_include_directories(test_sdp PRIVATE ${PROJECT_SOURCE_DIR}/synthesis/sdp/src)  # dense_lapack.hpp, small_dense.hpp, block_terms.hpp, schur.hpp
+target_include_directories(test_sdp PRIVATE ${PROJECT_SOURCE_DIR}/synthesis/sdp/src)  # dense_lapack.hpp, small_dense.hpp, block_terms.hpp, schur.hpp, facial_reduction.hpp
 # The extended-precision build's dense kernels (src/real.hpp, src/dense_eigen.cpp).
 trailercert_add_test(test_sdp_extended
   SOURCES test_dense_eigen.cpp

@@ -20,22 +20,14 @@ namespace {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
+using testing::add_dense;
 using testing::combine;
+using testing::graph_partition;
 using testing::inner_products;
 using testing::min_eigenvalue;
+using testing::worst_of;
 
-double worst_of(const std::array<double, 6>& dimacs) {
-  double w = 0;
-  for (double e : dimacs) w = std::max(w, std::fabs(e));
-  return w;
-}
 double worst(const Info& info) { return worst_of(info.dimacs); }
-
-void add_dense(Problem& p, int matrix, int block, const MatrixXd& M) {
-  for (int c = 0; c < M.cols(); ++c)
-    for (int r = 0; r <= c; ++r)
-      if (M(r, c) != 0.0) p.add(matrix, block, r, c, M(r, c));
-}
 
 // A random problem with a known optimal pair: Z* and Y* complementary (Z*Y* = 0) in every
 // block, F₀ = Σ x*ᵢ Fᵢ − Z*, cᵢ = ⟨Fᵢ, Y*⟩, so the optimum is cᵀx* = ⟨F₀, Y*⟩.
@@ -300,33 +292,6 @@ TEST(SdpSolver, TheOrderOfTheEntriesDoesNotChangeTheResult) {
   }
 }
 
-// A graph-partitioning relaxation shaped like SDPLIB's gpp problems: diag(Y) = 1 and ⟨J, Y⟩ = 0
-// with J the all-ones matrix, so every feasible Y is singular along the ones vector (no interior)
-// and the dual side's τ settles early.  The end game then lives on its refinement: before the
-// conjugate-gradient refinement (refine_in_end_game) these stopped at 2.7e-7..5.5e-7.
-Problem graph_partition(int n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> uniform(0.0, 1.0);
-  Problem p;
-  p.num_variables = n + 1;
-  p.blocks.push_back({BlockKind::psd, n});
-  p.c = VectorXd::Ones(n + 1);
-  p.c[0] = 0.0;
-  std::vector<int> degree(static_cast<std::size_t>(n), 0);
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j)
-      if (uniform(rng) < 0.12) {
-        p.add(0, 0, i, j, 0.25);
-        ++degree[static_cast<std::size_t>(i)], ++degree[static_cast<std::size_t>(j)];
-      }
-  for (int i = 0; i < n; ++i) {
-    p.add(0, 0, i, i, -0.25 * degree[static_cast<std::size_t>(i)] - 0.25);
-    for (int j = i; j < n; ++j) p.add(1, 0, i, j, 1.0);
-    p.add(i + 2, 0, i, i, 1.0);
-  }
-  return p;
-}
-
 // A max-cut relaxation shaped like SDPLIB's mcp problems: maximize ⟨L/4, Y⟩ subject to
 // diag(Y) = 1, L the Laplacian of a random graph; Fᵢ = eᵢeᵢᵀ, cᵢ = 1, F₀ = L/4.
 Problem max_cut(int n, unsigned seed) {
@@ -382,8 +347,11 @@ TEST(SdpSolver, ProblemsWithoutInteriorReachFullAccuracy) {
        {std::tuple{30, 2u, 0}, std::tuple{50, 4u, 0}, std::tuple{50, 4u, 1}, std::tuple{80, 6u, 64}}) {
     SCOPED_TRACE(::testing::Message() << "n = " << n << ", hkm_order = " << hkm);
     const Problem p = graph_partition(n, seed);
-    // NT throughout, or HKM until the end game (64: the default, on n = 80).
-    Result r = solve(p, with_hkm_order(hkm));
+    // NT throughout, or HKM until the end game (64: the default, on n = 80).  As given: facial
+    // reduction would take the face away (test_facial_reduction.cpp).
+    Settings s = with_hkm_order(hkm);
+    s.facial_reduction = false;
+    Result r = solve(p, s);
     EXPECT_TRUE(r.info.status == Status::solved || r.info.status == Status::solved_inaccurate) << r.info.FullReport();
     EXPECT_LE(worst(r.info), 1e-7) << r.info.FullReport();
     EXPECT_NEAR(r.info.primal_objective, r.info.dual_objective, 1e-6 * (1 + std::fabs(r.info.primal_objective)));
@@ -399,8 +367,10 @@ TEST(SdpSolver, SeparateStepLengthsSolveProblemsWithoutInteriorInFewerIterations
   for (auto [n, seed] : {std::pair{30, 2u}, std::pair{50, 4u}, std::pair{80, 6u}, std::pair{100, 8u}}) {
     SCOPED_TRACE(::testing::Message() << "n = " << n);
     const Problem p = graph_partition(n, seed);
-    // The results, with the default precision (a double run short of 1e-8 is retried).
+    // The results, with the default precision (a double run short of 1e-8 is retried), of the
+    // problem as given (facial reduction would take the face away).
     Settings s;
+    s.facial_reduction = false;
     const Result separate = solve(p, s);
     s.separate_step_lengths = false;
     const Result common = solve(p, s);
@@ -430,6 +400,7 @@ TEST(SdpSolver, SeparateStepLengthsSolveProblemsWithoutInteriorInFewerIterations
 TEST(SdpSolver, AFailedEndGameIsAbandonedAndItsBestIterateKept) {
   const Problem p = graph_partition(30, 2u);
   Settings s;
+  s.facial_reduction = false;  // the course below is the one of the problem as given
   s.end_game_tolerance = 1e-2;
   s.verbosity = 1;
   // The double solve's own course: the automatic retry in extended precision (which solves this

@@ -22,6 +22,7 @@ struct SdpSolveOptions {
   std::string linear_solver = "automatic";
   int hkm_order = sdp::Settings{}.hkm_order;
   std::string precision = "automatic";
+  bool no_facial_reduction = false;
   bool verbose = false;
 };
 
@@ -43,6 +44,7 @@ int run_sdp_solve(const SdpSolveOptions& o) {
   settings.time_limit_seconds = o.time_limit;
   settings.verbosity = o.verbose ? 1 : 0;
   settings.hkm_order = o.hkm_order;
+  settings.facial_reduction = !o.no_facial_reduction;
   settings.linear_solver = o.linear_solver == "dense"    ? sdp::LinearSolver::dense
                            : o.linear_solver == "sparse" ? sdp::LinearSolver::sparse
                                                          : sdp::LinearSolver::automatic;
@@ -87,6 +89,7 @@ int run_sdp_solve(const SdpSolveOptions& o) {
     j["phase_seconds"] = {{"schur", info.schur_seconds}, {"factor", info.factor_seconds}, {"step", info.step_seconds}};
     j["schur_complement"] = info.sparse_schur ? "sparse" : "dense";
     j["precision"] = info.extended_precision ? "extended" : "double";
+    j["facial_reductions"] = info.facial_reductions;
     j["variables"] = problem.num_variables;
     j["blocks"] = problem.blocks.size();
     if (info.status == sdp::Status::primal_infeasible || info.status == sdp::Status::dual_infeasible)
@@ -118,6 +121,8 @@ void configure_sdp_solve(CLI::App& command, int& exit_code) {
                   "falls short of the tolerance on a small problem")
       ->check(CLI::IsMember({"automatic", "double", "extended"}))
       ->capture_default_str();
+  command.add_flag("--no-facial-reduction", opts->no_facial_reduction,
+                   "solve as given, without restricting Y to a face that a constraint certifies");
   command.add_flag("--verbose", opts->verbose, "one line per iteration on stderr");
   command.footer("Exit codes: 0 solved, 1 primal or dual infeasible (certificate found), 2 bad input,\n"
                  "3 not solved to the tolerance (inaccurate, limits, numerical trouble).");

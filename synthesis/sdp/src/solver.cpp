@@ -21,6 +21,9 @@
 #include "block_terms.hpp"
 #include "dense_lapack.hpp"
 #include "entry_order.hpp"
+#ifndef TRAILERCERT_SDP_EXTENDED
+#include "facial_reduction.hpp"  // the double build's solve() only
+#endif
 #include "iterate.hpp"
 #include "schur.hpp"
 #include "small_dense.hpp"
@@ -95,6 +98,7 @@ std::string Info::FullReport() const {
     << ", steps " << step_seconds << ")\n"
     << "  Schur complement  " << (sparse_schur ? "sparse (CHOLMOD)" : "dense (Cholesky)") << "\n"
     << "  precision         " << (extended_precision ? "extended (long double)" : "double") << "\n";
+  if (facial_reductions > 0) s << "  facial reduction  " << facial_reductions << " constraint(s) removed\n";
   return s.str();
 }
 #endif
@@ -171,6 +175,20 @@ double largest_error(const std::array<double, 6>& dimacs) {
   double w = 0;
   for (double e : dimacs) w = std::isfinite(e) ? std::max(w, std::fabs(e)) : std::numeric_limits<double>::infinity();
   return w;
+}
+
+// The status of a run that stopped with `status`, judged by the largest error of what it returns:
+// a best iterate that meets the tolerance after all (e.g. at the iteration limit) is solved, a
+// "solved" one that misses it is not.
+Status judged_by_errors(Status status, double worst, const Settings& settings) {
+  if (status == Status::solved && worst > settings.tolerance)
+    status = worst <= settings.inaccurate_tolerance ? Status::solved_inaccurate : Status::numerical_error;
+  if (status == Status::numerical_error || status == Status::max_iterations || status == Status::time_limit ||
+      status == Status::solved_inaccurate) {
+    if (worst <= settings.tolerance) status = Status::solved;
+    else if (worst <= settings.inaccurate_tolerance) status = Status::solved_inaccurate;
+  }
+  return status;
 }
 
 using Clock = std::chrono::steady_clock;
@@ -1490,16 +1508,7 @@ void Solver::fill_result(Result& r, Status status, const std::string& message) {
   for (const Entry& e : problem_.entries)
     if (e.matrix == 0) f0y += (e.row == e.col ? 1.0 : 2.0) * e.value * sol.Y[static_cast<std::size_t>(e.block)](e.row, e.col);
   info.dual_objective = f0y;
-  // A best iterate that meets the tolerance after all (e.g. at the iteration limit) is solved.
-  const double worst = largest_error(info.dimacs);
-  if (status == Status::solved && worst > settings_.tolerance)
-    status = worst <= settings_.inaccurate_tolerance ? Status::solved_inaccurate : Status::numerical_error;
-  if ((status == Status::numerical_error || status == Status::max_iterations || status == Status::time_limit ||
-       status == Status::solved_inaccurate)) {
-    if (worst <= settings_.tolerance) status = Status::solved;
-    else if (worst <= settings_.inaccurate_tolerance) status = Status::solved_inaccurate;
-  }
-  info.status = status;
+  info.status = judged_by_errors(status, largest_error(info.dimacs), settings_);
   info.message = message;
   info.schur_seconds = t_schur_;
   info.factor_seconds = t_factor_;
@@ -1833,11 +1842,10 @@ std::array<double, 6> dimacs_errors(const Problem& problem, const Vec& x, const 
   return dimacs_errors_of_valid(problem, x, Z, Y);
 }
 
-Result solve(const Problem& problem, const Settings& settings, std::ostream* log) {
-  std::string why;
-  if (!settings.IsValid(&why)) throw std::invalid_argument("invalid SDP settings: " + why);
-  if (why = problem.validate(); !why.empty()) throw std::invalid_argument("invalid SDP problem: " + why);
-  const auto start = Clock::now();
+namespace {
+// The solve proper (the problem and settings validated): double, and extended precision again
+// when that falls short (Settings::precision).  Times from `start`.
+Result solve_unreduced(const Problem& problem, const Settings& settings, std::ostream* log, Clock::time_point start) {
   auto finish = [&](Result r, bool extended) {
     r.info.extended_precision = extended;
     r.info.seconds = seconds_since(start);
@@ -1893,6 +1901,74 @@ Result solve(const Problem& problem, const Settings& settings, std::ostream* log
   }
   extended.info.message += " (in extended precision; in double: " + result.info.message + ")";
   return finish(std::move(extended), true);
+}
+}  // namespace
+
+Result solve(const Problem& problem, const Settings& settings, std::ostream* log) {
+  std::string why;
+  if (!settings.IsValid(&why)) throw std::invalid_argument("invalid SDP settings: " + why);
+  if (why = problem.validate(); !why.empty()) throw std::invalid_argument("invalid SDP problem: " + why);
+  const auto start = Clock::now();
+  std::optional<detail::FaceReduction> face;
+  if (settings.facial_reduction) face = detail::find_face_reduction(problem);
+  if (!face) return solve_unreduced(problem, settings, log, start);
+  // Facial reduction (docs/sdp.md): the problem on the face, reduced again if it has a face of
+  // its own, and its result lifted back and judged by the original problem's errors.
+  const bool verbose = log && settings.verbosity > 0;
+  const std::string name = std::to_string(face->variable + 1);
+  if (verbose)
+    *log << "     facial reduction: c" << name << " = 0 and F" << name << (face->sign > 0 ? " >= 0" : " <= 0")
+         << " (rank " << face->rank << "): Y lies in a face; solving without x" << name << '\n';
+  // To half the tolerance on the face: lifting a solution rounds its errors again (a large xᵢ;
+  // a generated gpp124 at 9.999e-9 on the face had 1.003e-8 lifted).
+  Settings on_face = settings;
+  on_face.tolerance = 0.5 * settings.tolerance;
+  if (settings.time_limit_seconds > 0)
+    on_face.time_limit_seconds = std::max(settings.time_limit_seconds - seconds_since(start), 1e-9);
+  const Result reduced = solve(face->reduced, on_face, log);
+  std::optional<Result> lifted;
+  std::string why_not;
+  if (reduced.info.status == Status::dual_infeasible) {
+    why_not = "on the face: dual-infeasible, a certificate that is not lifted";
+  } else {
+    lifted = detail::lift_result(problem, *face, reduced);
+    lifted->info.facial_reductions = reduced.info.facial_reductions + 1;
+    const double worst = largest_error(lifted->info.dimacs);
+    const Status before = reduced.info.status;
+    if (before == Status::primal_infeasible) {
+      if (!(lifted->solution.certificate_residual <= settings.infeasibility_tolerance))
+        why_not = "the lifted certificate's residual is above the tolerance";
+    } else {
+      lifted->info.status = judged_by_errors(before, worst, settings);
+      // (judged_by_errors leaves a solved-inaccurate run's status as it is whatever its errors.)
+      const bool accurate = lifted->info.status == Status::solved ||
+                            (lifted->info.status == Status::solved_inaccurate && worst <= settings.inaccurate_tolerance);
+      if (!accurate && (before == Status::solved || before == Status::solved_inaccurate || before == Status::numerical_error)) {
+        std::ostringstream s;
+        s << "on the face: " << to_string(before) << "; lifted, largest error " << worst;
+        why_not = s.str();
+      }
+    }
+    lifted->info.message += " (after facial reduction: x" + name + " removed)";
+    if (lifted->info.status != before) {
+      std::ostringstream s;
+      s << "; lifted to the original problem: " << to_string(lifted->info.status) << ", largest error " << worst;
+      lifted->info.message += s.str();
+    }
+    lifted->info.seconds = seconds_since(start);
+    if (why_not.empty()) return std::move(*lifted);
+  }
+  // The original problem, as if there were no face; the lifted result only if it is better.
+  if (verbose) *log << "     facial reduction given up (" << why_not << "): solving the original problem\n";
+  Result plain = solve_unreduced(problem, settings, log, start);
+  const Status p = plain.info.status;
+  if (lifted && p != Status::solved && p != Status::primal_infeasible && p != Status::dual_infeasible &&
+      largest_error(lifted->info.dimacs) < largest_error(plain.info.dimacs)) {
+    lifted->info.seconds = seconds_since(start);
+    return std::move(*lifted);
+  }
+  plain.info.message += " (facial reduction tried: " + why_not + ")";
+  return plain;
 }
 #endif
 

@@ -122,6 +122,12 @@ struct Settings {
   // 1.5 times the other's and the normalized complementarity and gap do not suffer (docs/sdp.md,
   // "Separate step lengths"); false: one common step throughout.
   bool separate_step_lengths = true;
+  // Before the solve, restrict Y to a face when a constraint certifies one: cᵢ = 0 and Fᵢ
+  // semidefinite, so that ⟨Fᵢ, Y⟩ = 0 puts Y in null(Fᵢ) and Y has no interior (SDPLIB's gpp).
+  // The problem without xᵢ, on that face, is solved instead and its result lifted back, xᵢ
+  // chosen to make Z ⪰ 0; the errors are those of the original problem (docs/sdp.md, "Facial
+  // reduction").  Repeated while such a constraint remains.
+  bool facial_reduction = true;
   LinearSolver linear_solver = LinearSolver::automatic;
   double sparse_density_threshold = 0.2;  // automatic: CHOLMOD when the Schur pattern is sparser
   // PSD blocks of at least this order take the HKM direction instead of NT's until the end game
@@ -180,6 +186,7 @@ struct Info {
                                   // three phases: of the solve whose result this is)
   bool sparse_schur = false;      // CHOLMOD was used
   bool extended_precision = false;  // the result is the extended-precision solve's (Settings::precision)
+  int facial_reductions = 0;        // constraints removed by facial reduction (Settings::facial_reduction)
   std::string message;            // why it stopped, in words
 
   std::string FullReport() const;

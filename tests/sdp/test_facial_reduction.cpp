@@ -1,0 +1,303 @@
+// Facial reduction (src/facial_reduction.hpp, Settings::facial_reduction): the face that a
+// zero-cost semidefinite constraint certifies, the reduced data against Vᵀ Fⱼ V formed densely,
+// and solves on the face against solves of the problem as given, each result checked on the
+// original problem's data.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <sstream>
+
+#include "facial_reduction.hpp"  // src/
+#include "sdp_test_support.hpp"
+#include "trailercert/sdp.hpp"
+
+namespace trailercert::sdp {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using testing::add_dense;
+using testing::combine;
+using testing::graph_partition;
+using testing::inner_products;
+using testing::min_eigenvalue;
+using testing::worst_of;
+
+
+MatrixXd random_symmetric(std::mt19937& rng, int n) {
+  std::normal_distribution<double> normal;
+  MatrixXd F(n, n);
+  for (int a = 0; a < n * n; ++a) F.data()[a] = normal(rng);
+  return 0.5 * (F + F.transpose());
+}
+
+// V of a face: the basis of null(Fᵢ) on its block, n × |N| (the identity on N, R on P).
+MatrixXd basis(const detail::FaceBlock& face, int n) {
+  MatrixXd V = MatrixXd::Zero(n, static_cast<Eigen::Index>(face.kept.size()));
+  for (std::size_t a = 0; a < face.kept.size(); ++a) V(face.kept[a], static_cast<Eigen::Index>(a)) = 1.0;
+  for (std::size_t p = 0; p < face.pivots.size(); ++p)
+    for (std::size_t c = 0; c < face.coupled.size(); ++c)
+      V(face.pivots[p], face.coupled[c]) = face.R(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(c));
+  return V;
+}
+
+// Blocks PSD 6, LP 3, PSD 4 and four constraints with random data, but for F₁ (c₁ = 0): L Lᵀ of
+// rank 2 on the first block's coordinates 0–3 and 2 on the LP block's coordinate 1.
+Problem mixed_blocks(unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal;
+  Problem p;
+  p.num_variables = 4;
+  p.blocks = {{BlockKind::psd, 6}, {BlockKind::lp, 3}, {BlockKind::psd, 4}};
+  p.c = VectorXd(4);
+  for (int i = 0; i < 4; ++i) p.c[i] = i == 0 ? 0.0 : normal(rng);
+  MatrixXd L = MatrixXd::Zero(6, 2);
+  for (int r = 0; r < 4; ++r)
+    for (int k = 0; k < 2; ++k) L(r, k) = normal(rng);
+  add_dense(p, 1, 0, L * L.transpose());
+  p.add(1, 1, 1, 1, 2.0);
+  for (int j = 0; j <= 4; ++j) {
+    if (j == 1) continue;
+    add_dense(p, j, 0, random_symmetric(rng, 6));
+    add_dense(p, j, 1, random_symmetric(rng, 3).diagonal().asDiagonal().toDenseMatrix());
+    add_dense(p, j, 2, random_symmetric(rng, 4));
+  }
+  return p;
+}
+
+TEST(FacialReduction, TheReducedDataAreTheCongruenceOnTheFace) {
+  const Problem p = mixed_blocks(3);
+  const auto face = detail::find_face_reduction(p);
+  ASSERT_TRUE(face.has_value());
+  EXPECT_EQ(face->variable, 0);
+  EXPECT_EQ(face->sign, 1.0);
+  EXPECT_EQ(face->rank, 3);  // 2 on the PSD block, 1 on the LP block
+  ASSERT_EQ(face->faces.size(), 2u);
+  const Problem& q = face->reduced;
+  ASSERT_TRUE(q.validate().empty()) << q.validate();
+  EXPECT_EQ(q.num_variables, 3);
+  ASSERT_EQ(q.blocks.size(), 3u);
+  EXPECT_EQ(q.blocks[0].dim, 4);
+  EXPECT_EQ(q.blocks[1].dim, 2);
+  EXPECT_EQ(q.blocks[1].kind, BlockKind::lp);
+  EXPECT_EQ(q.blocks[2].dim, 4);
+  EXPECT_EQ(q.c[0], p.c[1]);
+  // F₁ V = 0 on both faces; the pivots lie in F₁'s support.
+  const auto F1 = combine(p, [](int i) { return i == 1 ? 1.0 : 0.0; });
+  std::vector<MatrixXd> V(3);
+  for (const detail::FaceBlock& f : face->faces) {
+    V[static_cast<std::size_t>(f.block)] = basis(f, p.blocks[static_cast<std::size_t>(f.block)].dim);
+    EXPECT_LE((F1[static_cast<std::size_t>(f.block)] * V[static_cast<std::size_t>(f.block)]).norm(), 1e-12 * F1[static_cast<std::size_t>(f.block)].norm())
+        << "block " << f.block;
+    for (int pivot : f.pivots) EXPECT_LT(pivot, f.block == 0 ? 4 : 3);
+  }
+  V[2] = MatrixXd::Identity(4, 4);
+  // Every other F̂ⱼ (j renumbered past x₁) is Vᵀ Fⱼ V.
+  for (int j = 0; j <= 4; ++j) {
+    if (j == 1) continue;
+    const int reduced = j == 0 ? 0 : j - 1;
+    const auto F = combine(p, [&](int i) { return i == j ? 1.0 : 0.0; });
+    const auto Fh = combine(q, [&](int i) { return i == reduced ? 1.0 : 0.0; });
+    for (std::size_t k = 0; k < 3; ++k) {
+      const MatrixXd expected = V[k].transpose() * F[k] * V[k];
+      EXPECT_LE((Fh[k] - expected).norm(), 1e-12 * (1 + expected.norm())) << "F" << j << ", block " << k;
+    }
+  }
+}
+
+TEST(FacialReduction, OnlyAZeroCostSemidefiniteConstraintCertifiesAFace) {
+  Problem p = mixed_blocks(5);
+  p.c[0] = 0.5;  // a cost: ⟨F₁, Y⟩ = 0.5 says nothing about a face
+  EXPECT_FALSE(detail::find_face_reduction(p).has_value());
+  // F₁ indefinite with a positive diagonal, or with diagonal entries of both signs.
+  for (double off_diagonal : {2.0, 0.0}) {
+    Problem q;
+    q.num_variables = 2;
+    q.blocks = {{BlockKind::psd, 2}};
+    q.c = VectorXd::Ones(2);
+    q.c[0] = 0.0;
+    q.add(1, 0, 0, 0, 1.0);
+    q.add(1, 0, 1, 1, off_diagonal == 0.0 ? -1.0 : 1.0);
+    if (off_diagonal != 0.0) q.add(1, 0, 0, 1, off_diagonal);
+    q.add(2, 0, 0, 0, 1.0);
+    q.add(2, 0, 1, 1, 1.0);
+    EXPECT_FALSE(detail::find_face_reduction(q).has_value()) << "off-diagonal " << off_diagonal;
+    // A semidefinite F₁ certifies one.
+    q.entries.clear();
+    q.add(1, 0, 0, 0, 1.0);
+    q.add(2, 0, 0, 0, 1.0);
+    q.add(2, 0, 1, 1, 1.0);
+    EXPECT_TRUE(detail::find_face_reduction(q).has_value());
+    // But not when the face leaves another constraint without data (F₂ inside F₁'s range).
+    q.entries.clear();
+    q.add(1, 0, 0, 0, 1.0);
+    q.add(2, 0, 0, 0, 3.0);
+    q.add(0, 0, 1, 1, 1.0);
+    EXPECT_FALSE(detail::find_face_reduction(q).has_value());
+  }
+}
+
+// The solve on the face against the solve as given, on problems like SDPLIB's gpp (⟨J, Y⟩ = 0):
+// the same optimum, the lifted solution checked on the original data, in fewer iterations.
+TEST(FacialReduction, GraphPartitionsSolvedOnTheFaceMatchTheProblemAsGiven) {
+  int on_face = 0, as_given = 0;
+  for (auto [n, seed] : {std::pair{30, 2u}, std::pair{50, 5u}}) {
+    SCOPED_TRACE(::testing::Message() << "n = " << n);
+    const Problem p = graph_partition(n, seed);
+    Settings s;
+    s.precision = Precision::standard;
+    const Result r = solve(p, s);
+    s.facial_reduction = false;
+    const Result plain = solve(p, s);
+    EXPECT_EQ(r.info.facial_reductions, 1);
+    EXPECT_EQ(plain.info.facial_reductions, 0);
+    ASSERT_EQ(r.info.status, Status::solved) << r.info.FullReport();
+    EXPECT_LE(worst_of(plain.info.dimacs), 1e-7) << plain.info.FullReport();
+    EXPECT_NEAR(r.info.primal_objective, plain.info.primal_objective, 1e-6 * (1 + std::fabs(plain.info.primal_objective)));
+    // Checked on the original data: the errors again, ⟨J, Y⟩ = 0, Y and Z in their cones.
+    const auto& x = r.solution.x;
+    EXPECT_LE(worst_of(dimacs_errors(p, x, r.solution.Z, r.solution.Y)), 1e-8);
+    const VectorXd products = inner_products(p, r.solution.Y);
+    EXPECT_LE(std::fabs(products[1]), 1e-9 * n);
+    EXPECT_LE((products.tail(n) - p.c.tail(n)).norm(), 1e-8);
+    EXPECT_GE(min_eigenvalue(r.solution.Y), -1e-12);
+    const auto Z = combine(p, [&](int i) { return i == 0 ? -1.0 : x[i - 1]; });
+    EXPECT_GE(min_eigenvalue(Z), -1e-8) << "x1 = " << x[0];
+    on_face += r.info.iterations;
+    as_given += plain.info.iterations;
+  }
+  EXPECT_LT(on_face, as_given);
+  std::printf("graph partitions n = 30, 50, double: %d iterations on the face, %d as given\n", on_face, as_given);
+}
+
+// F₁ ⪯ 0 and definite on a whole block: Y's block is 0 and leaves the problem; x₁ < 0 makes
+// that block of Z positive semidefinite again.  A problem with a strictly feasible x₀ and a
+// dual point Y₀ that is zero on that block only.
+TEST(FacialReduction, ANegativeDefiniteConstraintRemovesItsBlock) {
+  std::mt19937 rng(17);
+  std::normal_distribution<double> normal;
+  Problem p;
+  const int m = 5;
+  p.num_variables = m;
+  p.blocks = {{BlockKind::psd, 3}, {BlockKind::psd, 4}};
+  MatrixXd M(3, 3);
+  for (int a = 0; a < 9; ++a) M.data()[a] = normal(rng);
+  add_dense(p, 1, 0, -(M * M.transpose() + MatrixXd::Identity(3, 3)));
+  VectorXd x0(m);
+  for (int i = 0; i < m; ++i) x0[i] = normal(rng);
+  x0[0] = -5.0;  // Z's first block, −x₀₁F₁ + … at x₁ = 0, then far from PSD: the lift needs x₁ < 0
+  MatrixXd G(4, 4);
+  for (int a = 0; a < 16; ++a) G.data()[a] = normal(rng);
+  const MatrixXd Y0 = G * G.transpose() + MatrixXd::Identity(4, 4);  // on block 2; 0 on block 1
+  // F₀ = Σ x₀ⱼFⱼ − I, so that Z(x₀) = I.
+  std::vector<MatrixXd> F0 = {-MatrixXd::Identity(3, 3) - x0[0] * (M * M.transpose() + MatrixXd::Identity(3, 3)),
+                              -MatrixXd::Identity(4, 4)};
+  p.c = VectorXd::Zero(m);
+  for (int j = 2; j <= m; ++j) {
+    const MatrixXd A = random_symmetric(rng, 3), B = random_symmetric(rng, 4);
+    add_dense(p, j, 0, A);
+    add_dense(p, j, 1, B);
+    F0[0] += x0[j - 1] * A;
+    F0[1] += x0[j - 1] * B;
+    p.c[j - 1] = (B.array() * Y0.array()).sum();
+  }
+  add_dense(p, 0, 0, F0[0]);
+  add_dense(p, 0, 1, F0[1]);
+  const auto face = detail::find_face_reduction(p);
+  ASSERT_TRUE(face.has_value());
+  EXPECT_EQ(face->sign, -1.0);
+  EXPECT_EQ(face->reduced.blocks.size(), 1u);
+  const Result r = solve(p);
+  Settings s;
+  s.facial_reduction = false;
+  const Result plain = solve(p, s);
+  ASSERT_EQ(r.info.status, Status::solved) << r.info.FullReport();
+  ASSERT_EQ(plain.info.status, Status::solved) << plain.info.FullReport();
+  EXPECT_EQ(r.info.facial_reductions, 1);
+  EXPECT_NEAR(r.info.primal_objective, plain.info.primal_objective, 1e-7 * (1 + std::fabs(plain.info.primal_objective)));
+  EXPECT_EQ(r.solution.Y[0], MatrixXd::Zero(3, 3));
+  EXPECT_LT(r.solution.x[0], 0.0);
+  EXPECT_LE(worst_of(dimacs_errors(p, r.solution.x, r.solution.Z, r.solution.Y)), 1e-8);
+  const auto Z = combine(p, [&](int i) { return i == 0 ? -1.0 : r.solution.x[i - 1]; });
+  EXPECT_GE(min_eigenvalue(Z), -1e-9);
+}
+
+// A second face inside the first: ⟨J, Y⟩ = 0 and ⟨uuᵀ, Y⟩ = 0 with u = e₁ − e₂ (vertices 1 and 2
+// on one side).  Reduced twice, in turn, to the solve as given's optimum.  The primal optimum is
+// not attained here: the lifted x₄₁ grows like 1/δ (4.5e6 at the δ taken), so Z misses PSD by
+// about 1e-8 (DIMACS error 4) where the solve as given stops at 2.2e-7.
+TEST(FacialReduction, FacesInsideFacesAreReducedInTurn) {
+  const int n = 40;
+  Problem p = graph_partition(n, 9u);
+  p.num_variables += 1;
+  p.c.conservativeResize(p.num_variables);
+  p.c[p.num_variables - 1] = 0.0;
+  p.add(p.num_variables, 0, 0, 0, 1.0);
+  p.add(p.num_variables, 0, 1, 1, 1.0);
+  p.add(p.num_variables, 0, 0, 1, -1.0);
+  const Result r = solve(p);
+  Settings s;
+  s.facial_reduction = false;
+  const Result plain = solve(p, s);
+  EXPECT_EQ(r.info.facial_reductions, 2);
+  ASSERT_TRUE(r.info.status == Status::solved || r.info.status == Status::solved_inaccurate) << r.info.FullReport();
+  EXPECT_LE(worst_of(r.info.dimacs), 3e-8) << r.info.FullReport();
+  // As given, the solve stops short of 1e-7 (2.2e-7): the reference objective to 1e-6.
+  EXPECT_LE(worst_of(plain.info.dimacs), 1e-6) << plain.info.FullReport();
+  EXPECT_NEAR(r.info.primal_objective, plain.info.primal_objective, 1e-6 * (1 + std::fabs(plain.info.primal_objective)));
+  const VectorXd products = inner_products(p, r.solution.Y);
+  EXPECT_LE(std::fabs(products[1]), 1e-9 * n);
+  EXPECT_LE(std::fabs(products[p.num_variables]), 1e-9);
+  EXPECT_LE(worst_of(dimacs_errors(p, r.solution.x, r.solution.Z, r.solution.Y)), 3e-8);
+}
+
+// Z = x₁e₂e₂ᵀ − e₁e₁ᵀ = diag(−1, x₁): no x makes it PSD.  The face (Y ⊥ e₂) keeps the
+// certificate Y = e₁e₁ᵀ, lifted with ⟨F₁, Y⟩ = 0.
+TEST(FacialReduction, APrimalInfeasibilityCertificateIsLiftedFromTheFace) {
+  Problem p;
+  p.num_variables = 1;
+  p.blocks = {{BlockKind::psd, 2}};
+  p.c = VectorXd::Zero(1);
+  p.add(1, 0, 1, 1, 1.0);
+  p.add(0, 0, 0, 0, 1.0);
+  const Result r = solve(p);
+  ASSERT_EQ(r.info.status, Status::primal_infeasible) << r.info.FullReport();
+  EXPECT_EQ(r.info.facial_reductions, 1);
+  const auto& Y = r.solution.primal_infeasibility_certificate;
+  ASSERT_EQ(Y.size(), 1u);
+  EXPECT_GE(min_eigenvalue(Y), -1e-12);
+  const VectorXd products = inner_products(p, Y);
+  EXPECT_NEAR(products[0], 1.0, 1e-9);
+  EXPECT_LE(std::fabs(products[1]), 1e-12);
+  EXPECT_LE(r.solution.certificate_residual, 1e-8);
+}
+
+// min −x₂ over Z = diag(x₁, x₂) ⪰ 0 is unbounded.  On the face (Y ⊥ e₁) too; its certificate is
+// not lifted: the problem as given is solved instead, to its own certificate.
+TEST(FacialReduction, ADualInfeasibleFaceFallsBackToTheProblemAsGiven) {
+  Problem p;
+  p.num_variables = 2;
+  p.blocks = {{BlockKind::psd, 2}};
+  p.c = VectorXd::Zero(2);
+  p.c[1] = -1.0;
+  p.add(1, 0, 0, 0, 1.0);
+  p.add(2, 0, 1, 1, 1.0);
+  ASSERT_TRUE(detail::find_face_reduction(p).has_value());
+  std::ostringstream log;
+  Settings s;
+  s.verbosity = 1;
+  const Result r = solve(p, s, &log);
+  ASSERT_EQ(r.info.status, Status::dual_infeasible) << r.info.FullReport();
+  EXPECT_EQ(r.info.facial_reductions, 0);
+  EXPECT_NE(r.info.message.find("facial reduction tried"), std::string::npos) << r.info.message;
+  EXPECT_NE(log.str().find("facial reduction given up"), std::string::npos) << log.str();
+  const VectorXd& x = r.solution.dual_infeasibility_certificate;
+  EXPECT_NEAR(p.c.dot(x), -1.0, 1e-9);
+  EXPECT_GE(min_eigenvalue(combine(p, [&](int i) { return i == 0 ? 0.0 : x[i - 1]; })), -1e-8);
+}
+
+}  // namespace
+}  // namespace trailercert::sdp
