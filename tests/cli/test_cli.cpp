@@ -208,6 +208,24 @@ TEST(Cli, SdpSolveJsonKeys) {
   }
 }
 
+TEST(Cli, SdpSolveReducesToAFaceUnlessTold) {
+  for (const std::string& solve : kSdpSolveCommands) {
+    SCOPED_TRACE(solve);
+    // min x₂ s.t. Z = x₁e₁e₁ᵀ + x₂I − diag(1, −1) ⪰ 0 → x₂ = −1.  c₁ = 0 and F₁ = e₁e₁ᵀ ⪰ 0: every
+    // feasible Y has Y₁₁ = 0, a face (docs/sdp.md, "Facial reduction").
+    const fs::path f = write_file("face.dat-s", "2\n1\n2\n0.0 1.0\n0 1 1 1 1.0\n0 1 2 2 -1.0\n1 1 1 1 1.0\n2 1 1 1 1.0\n2 1 2 2 1.0\n");
+    for (const char* flag : {"", " --no-facial-reduction"}) {
+      SCOPED_TRACE(flag);
+      CliRun r = run(f.string() + " --json" + flag, solve);
+      ASSERT_EQ(r.code, 0) << r.out << r.err;
+      auto j = nlohmann::json::parse(r.out);
+      EXPECT_EQ(j["status"], "solved");
+      EXPECT_NEAR(j["primal_objective"].get<double>(), -1.0, 1e-7);
+      EXPECT_EQ(j["facial_reductions"], *flag ? 0 : 1);
+    }
+  }
+}
+
 TEST(Cli, SdpSolveInfeasibleIsANegativeAnswer) {
   for (const std::string& solve : kSdpSolveCommands) {
     SCOPED_TRACE(solve);

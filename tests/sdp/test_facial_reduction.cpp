@@ -92,7 +92,10 @@ TEST(FacialReduction, TheReducedDataAreTheCongruenceOnTheFace) {
     V[static_cast<std::size_t>(f.block)] = basis(f, p.blocks[static_cast<std::size_t>(f.block)].dim);
     EXPECT_LE((F1[static_cast<std::size_t>(f.block)] * V[static_cast<std::size_t>(f.block)]).norm(), 1e-12 * F1[static_cast<std::size_t>(f.block)].norm())
         << "block " << f.block;
-    for (int pivot : f.pivots) EXPECT_LT(pivot, f.block == 0 ? 4 : 3);
+    if (f.block == 0)
+      for (int pivot : f.pivots) EXPECT_LT(pivot, 4);  // within F₁'s support
+    else
+      EXPECT_EQ(f.pivots, std::vector<int>{1});
   }
   V[2] = MatrixXd::Identity(4, 4);
   // Every other F̂ⱼ (j renumbered past x₁) is Vᵀ Fⱼ V.
@@ -112,32 +115,34 @@ TEST(FacialReduction, OnlyAZeroCostSemidefiniteConstraintCertifiesAFace) {
   Problem p = mixed_blocks(5);
   p.c[0] = 0.5;  // a cost: ⟨F₁, Y⟩ = 0.5 says nothing about a face
   EXPECT_FALSE(detail::find_face_reduction(p).has_value());
-  // F₁ indefinite with a positive diagonal, or with diagonal entries of both signs.
-  for (double off_diagonal : {2.0, 0.0}) {
+  // One 2×2 block, c = (0, 1), and F₁ as given.
+  auto with_f1 = [](std::initializer_list<Entry> f1) {
     Problem q;
     q.num_variables = 2;
     q.blocks = {{BlockKind::psd, 2}};
     q.c = VectorXd::Ones(2);
     q.c[0] = 0.0;
-    q.add(1, 0, 0, 0, 1.0);
-    q.add(1, 0, 1, 1, off_diagonal == 0.0 ? -1.0 : 1.0);
-    if (off_diagonal != 0.0) q.add(1, 0, 0, 1, off_diagonal);
-    q.add(2, 0, 0, 0, 1.0);
-    q.add(2, 0, 1, 1, 1.0);
-    EXPECT_FALSE(detail::find_face_reduction(q).has_value()) << "off-diagonal " << off_diagonal;
-    // A semidefinite F₁ certifies one.
-    q.entries.clear();
-    q.add(1, 0, 0, 0, 1.0);
-    q.add(2, 0, 0, 0, 1.0);
-    q.add(2, 0, 1, 1, 1.0);
-    EXPECT_TRUE(detail::find_face_reduction(q).has_value());
-    // But not when the face leaves another constraint without data (F₂ inside F₁'s range).
-    q.entries.clear();
-    q.add(1, 0, 0, 0, 1.0);
-    q.add(2, 0, 0, 0, 3.0);
-    q.add(0, 0, 1, 1, 1.0);
-    EXPECT_FALSE(detail::find_face_reduction(q).has_value());
+    for (const Entry& e : f1) q.add(1, 0, e.row, e.col, e.value);
+    return q;
+  };
+  // F₁ indefinite with a positive diagonal, or with diagonal entries of both signs.
+  for (const Problem& q : {with_f1({{1, 0, 0, 0, 1.0}, {1, 0, 1, 1, 1.0}, {1, 0, 0, 1, 2.0}}),
+                           with_f1({{1, 0, 0, 0, 1.0}, {1, 0, 1, 1, -1.0}})}) {
+    Problem r = q;
+    r.add(2, 0, 0, 0, 1.0);
+    r.add(2, 0, 1, 1, 1.0);
+    EXPECT_FALSE(detail::find_face_reduction(r).has_value());
   }
+  // A semidefinite F₁ certifies one.
+  Problem q = with_f1({{1, 0, 0, 0, 1.0}});
+  q.add(2, 0, 0, 0, 1.0);
+  q.add(2, 0, 1, 1, 1.0);
+  EXPECT_TRUE(detail::find_face_reduction(q).has_value());
+  // But not when the face leaves another constraint without data (F₂ inside F₁'s range).
+  q = with_f1({{1, 0, 0, 0, 1.0}});
+  q.add(2, 0, 0, 0, 3.0);
+  q.add(0, 0, 1, 1, 1.0);
+  EXPECT_FALSE(detail::find_face_reduction(q).has_value());
 }
 
 // The solve on the face against the solve as given, on problems like SDPLIB's gpp (⟨J, Y⟩ = 0):
@@ -173,43 +178,53 @@ TEST(FacialReduction, GraphPartitionsSolvedOnTheFaceMatchTheProblemAsGiven) {
   std::printf("graph partitions n = 30, 50, double: %d iterations on the face, %d as given\n", on_face, as_given);
 }
 
-// F₁ ⪯ 0 and definite on a whole block: Y's block is 0 and leaves the problem; x₁ < 0 makes
-// that block of Z positive semidefinite again.  A problem with a strictly feasible x₀ and a
-// dual point Y₀ that is zero on that block only.
-TEST(FacialReduction, ANegativeDefiniteConstraintRemovesItsBlock) {
+// F₁ ⪯ 0, definite on a whole block and negative on an LP coordinate: Y's block is 0 and leaves
+// the problem, and so does that coordinate of the LP block; x₁ < 0 makes Z ⪰ 0 again.  A problem
+// with a strictly feasible x₀ (Z(x₀) = I) and a dual point Y₀ that is zero on that block and
+// coordinate only.
+TEST(FacialReduction, ANegativeDefiniteConstraintRemovesItsBlockAndLpCoordinate) {
   std::mt19937 rng(17);
   std::normal_distribution<double> normal;
   Problem p;
   const int m = 5;
   p.num_variables = m;
-  p.blocks = {{BlockKind::psd, 3}, {BlockKind::psd, 4}};
+  p.blocks = {{BlockKind::psd, 3}, {BlockKind::psd, 4}, {BlockKind::lp, 3}};
   MatrixXd M(3, 3);
   for (int a = 0; a < 9; ++a) M.data()[a] = normal(rng);
-  add_dense(p, 1, 0, -(M * M.transpose() + MatrixXd::Identity(3, 3)));
+  const MatrixXd F1 = -(M * M.transpose() + MatrixXd::Identity(3, 3));
+  add_dense(p, 1, 0, F1);
+  p.add(1, 2, 1, 1, -2.0);
   VectorXd x0(m);
   for (int i = 0; i < m; ++i) x0[i] = normal(rng);
-  x0[0] = -5.0;  // Z's first block, −x₀₁F₁ + … at x₁ = 0, then far from PSD: the lift needs x₁ < 0
+  x0[0] = -5.0;  // Z's first block at x₁ = 0 is then far from PSD: the lift needs x₁ < 0
   MatrixXd G(4, 4);
   for (int a = 0; a < 16; ++a) G.data()[a] = normal(rng);
   const MatrixXd Y0 = G * G.transpose() + MatrixXd::Identity(4, 4);  // on block 2; 0 on block 1
+  const VectorXd y0_lp = (VectorXd(3) << 1.0, 0.0, 2.0).finished();
   // F₀ = Σ x₀ⱼFⱼ − I, so that Z(x₀) = I.
-  std::vector<MatrixXd> F0 = {-MatrixXd::Identity(3, 3) - x0[0] * (M * M.transpose() + MatrixXd::Identity(3, 3)),
-                              -MatrixXd::Identity(4, 4)};
+  std::vector<MatrixXd> F0 = {x0[0] * F1 - MatrixXd::Identity(3, 3), -MatrixXd::Identity(4, 4),
+                              -MatrixXd::Identity(3, 3)};
+  F0[2](1, 1) += x0[0] * -2.0;
   p.c = VectorXd::Zero(m);
   for (int j = 2; j <= m; ++j) {
     const MatrixXd A = random_symmetric(rng, 3), B = random_symmetric(rng, 4);
+    const MatrixXd D = random_symmetric(rng, 3).diagonal().asDiagonal();
     add_dense(p, j, 0, A);
     add_dense(p, j, 1, B);
+    add_dense(p, j, 2, D);
     F0[0] += x0[j - 1] * A;
     F0[1] += x0[j - 1] * B;
-    p.c[j - 1] = (B.array() * Y0.array()).sum();
+    F0[2] += x0[j - 1] * D;
+    p.c[j - 1] = (B.array() * Y0.array()).sum() + D.diagonal().dot(y0_lp);
   }
-  add_dense(p, 0, 0, F0[0]);
-  add_dense(p, 0, 1, F0[1]);
+  for (int k = 0; k < 3; ++k) add_dense(p, 0, k, F0[static_cast<std::size_t>(k)]);
   const auto face = detail::find_face_reduction(p);
   ASSERT_TRUE(face.has_value());
   EXPECT_EQ(face->sign, -1.0);
-  EXPECT_EQ(face->reduced.blocks.size(), 1u);
+  EXPECT_EQ(face->rank, 4);
+  ASSERT_EQ(face->reduced.blocks.size(), 2u);
+  EXPECT_EQ(face->reduced.blocks[1].kind, BlockKind::lp);
+  EXPECT_EQ(face->reduced.blocks[1].dim, 2);
   const Result r = solve(p);
   Settings s;
   s.facial_reduction = false;
@@ -219,18 +234,33 @@ TEST(FacialReduction, ANegativeDefiniteConstraintRemovesItsBlock) {
   EXPECT_EQ(r.info.facial_reductions, 1);
   EXPECT_NEAR(r.info.primal_objective, plain.info.primal_objective, 1e-7 * (1 + std::fabs(plain.info.primal_objective)));
   EXPECT_EQ(r.solution.Y[0], MatrixXd::Zero(3, 3));
+  EXPECT_EQ(r.solution.Y[2](1, 1), 0.0);
   EXPECT_LT(r.solution.x[0], 0.0);
   EXPECT_LE(worst_of(dimacs_errors(p, r.solution.x, r.solution.Z, r.solution.Y)), 1e-8);
   const auto Z = combine(p, [&](int i) { return i == 0 ? -1.0 : r.solution.x[i - 1]; });
   EXPECT_GE(min_eigenvalue(Z), -1e-9);
 }
 
+// A time limit that the solve on the face reaches: its status, lifted, with the face counted;
+// the limit is not handed out again to a solve of the problem as given.
+TEST(FacialReduction, ATimeLimitOnTheFaceEndsTheSolve) {
+  const Problem p = graph_partition(50, 5u);
+  Settings s;
+  s.time_limit_seconds = 1e-6;
+  const Result r = solve(p, s);
+  EXPECT_EQ(r.info.status, Status::time_limit) << r.info.FullReport();
+  EXPECT_EQ(r.info.facial_reductions, 1);
+  EXPECT_EQ(r.solution.x.size(), p.num_variables);
+  ASSERT_EQ(r.solution.Y.size(), 1u);
+  EXPECT_EQ(r.solution.Y[0].rows(), 50);
+}
+
 // A second face inside the first: ⟨J, Y⟩ = 0 and ⟨uuᵀ, Y⟩ = 0 with u = e₁ − e₂ (vertices 1 and 2
-// on one side).  Reduced twice, in turn, to the solve as given's optimum.  The primal optimum is
-// not attained here: the lifted x₄₁ grows like 1/δ (4.5e6 at the δ taken), so Z misses PSD by
-// about 1e-8 (DIMACS error 4) where the solve as given stops at 2.2e-7.
-TEST(FacialReduction, FacesInsideFacesAreReducedInTurn) {
-  const int n = 40;
+// on one side).  Only the first is reduced (one face per solve: each lift rounds the errors
+// again, and the x it sets grows like 1/δ where the optimum is not attained); on the face, whose
+// Y still has no interior, the solve goes on as for a problem given so.
+TEST(FacialReduction, AFaceInsideTheFaceIsSolvedAsItIs) {
+  const int n = 30;
   Problem p = graph_partition(n, 9u);
   p.num_variables += 1;
   p.c.conservativeResize(p.num_variables);
@@ -238,20 +268,27 @@ TEST(FacialReduction, FacesInsideFacesAreReducedInTurn) {
   p.add(p.num_variables, 0, 0, 0, 1.0);
   p.add(p.num_variables, 0, 1, 1, 1.0);
   p.add(p.num_variables, 0, 0, 1, -1.0);
-  const Result r = solve(p);
+  std::ostringstream log;
   Settings s;
+  s.verbosity = 1;
+  const Result r = solve(p, s, &log);
+  s.verbosity = 0;
   s.facial_reduction = false;
   const Result plain = solve(p, s);
-  EXPECT_EQ(r.info.facial_reductions, 2);
+  EXPECT_EQ(r.info.facial_reductions, 1);
+  const std::string text = log.str(), reduced = "facial reduction: ";
+  EXPECT_EQ(text.find(reduced), text.rfind(reduced)) << text;  // once
   ASSERT_TRUE(r.info.status == Status::solved || r.info.status == Status::solved_inaccurate) << r.info.FullReport();
-  EXPECT_LE(worst_of(r.info.dimacs), 3e-8) << r.info.FullReport();
-  // As given, the solve stops short of 1e-7 (2.2e-7): the reference objective to 1e-6.
+  EXPECT_LE(worst_of(r.info.dimacs), 1e-7) << r.info.FullReport();
   EXPECT_LE(worst_of(plain.info.dimacs), 1e-6) << plain.info.FullReport();
   EXPECT_NEAR(r.info.primal_objective, plain.info.primal_objective, 1e-6 * (1 + std::fabs(plain.info.primal_objective)));
   const VectorXd products = inner_products(p, r.solution.Y);
   EXPECT_LE(std::fabs(products[1]), 1e-9 * n);
-  EXPECT_LE(std::fabs(products[p.num_variables]), 1e-9);
-  EXPECT_LE(worst_of(dimacs_errors(p, r.solution.x, r.solution.Z, r.solution.Y)), 3e-8);
+  EXPECT_LE(std::fabs(products[p.num_variables]), 1e-7);
+  EXPECT_LE(worst_of(dimacs_errors(p, r.solution.x, r.solution.Z, r.solution.Y)), 1e-7);
+  std::printf("a face inside the face: %s, largest error %.2e in %d iterations (as given: %s, %.2e in %d)\n",
+              to_string(r.info.status).c_str(), worst_of(r.info.dimacs), r.info.iterations,
+              to_string(plain.info.status).c_str(), worst_of(plain.info.dimacs), plain.info.iterations);
 }
 
 // Z = x₁e₂e₂ᵀ − e₁e₁ᵀ = diag(−1, x₁): no x makes it PSD.  The face (Y ⊥ e₂) keeps the

@@ -22,10 +22,30 @@ constexpr double kRankTolerance = 1e-12;
 // A reduced entry at most this fraction of the magnitudes summed into it is a cancellation,
 // zero in exact arithmetic (e.g. F₀'s couplings through R on gpp), and dropped.
 constexpr double kCancellation = 1e-14;
-// The largest support of Fᵢ in one block that is factored (densely, O(|P|·|S|²)) to look for a face.
-constexpr int kMaxSupport = 500;
+// The kept coordinates: 0..dim−1 without the pivots, ascending.
+std::vector<int> complement(const std::vector<int>& pivots, int dim) {
+  std::vector<char> is_pivot(static_cast<std::size_t>(dim), 0);
+  for (int p : pivots) is_pivot[static_cast<std::size_t>(p)] = 1;
+  std::vector<int> kept;
+  for (int u = 0; u < dim; ++u)
+    if (!is_pivot[static_cast<std::size_t>(u)]) kept.push_back(u);
+  return kept;
+}
 
-// Whether s·Fᵢ's entries in one block form a PSD matrix; if so, its face (pivots, kept
+// An LP block: s·Fᵢ's entries there are positive (face_of_constraint checked the sign), and each
+// forces its coordinate of Y to 0.  No factorization.
+void analyse_lp_block(const std::vector<const Entry*>& entries, int dim, double sign, FaceBlock& face) {
+  face.lp = true;
+  face.pivots.clear();
+  for (const Entry* e : entries) face.pivots.push_back(e->row);
+  face.kept = complement(face.pivots, dim);
+  face.coupled.clear();
+  face.R.resize(static_cast<Eigen::Index>(face.pivots.size()), 0);
+  face.g.resize(static_cast<Eigen::Index>(entries.size()));
+  for (std::size_t p = 0; p < entries.size(); ++p) face.g[static_cast<Eigen::Index>(p)] = sign * entries[p]->value;
+}
+
+// Whether s·Fᵢ's entries in one PSD block form a PSD matrix; if so, its face (pivots, kept
 // coordinates, R and G).  `entries` are Fᵢ's nonzeros in the block, `dim` the block's order.
 bool analyse_block(const std::vector<const Entry*>& entries, int dim, double sign, FaceBlock& face) {
   std::vector<int> support;
@@ -36,7 +56,8 @@ bool analyse_block(const std::vector<const Entry*>& entries, int dim, double sig
   std::sort(support.begin(), support.end());
   support.erase(std::unique(support.begin(), support.end()), support.end());
   const int s = static_cast<int>(support.size());
-  if (s > kMaxSupport) return false;
+  const double step_work = static_cast<double>(s) * s;  // one pivot's update
+  if (s > kMaxFactorOrder || step_work > kMaxFactorWork) return false;
   auto local = [&](int coordinate) {
     return static_cast<int>(std::lower_bound(support.begin(), support.end(), coordinate) - support.begin());
   };
@@ -59,6 +80,7 @@ bool analyse_block(const std::vector<const Entry*>& entries, int dim, double sig
     for (int a = 0; a < s; ++a)
       if (!used[static_cast<std::size_t>(a)] && W(a, a) > largest) largest = W(a, a), best = a;
     if (best < 0) break;
+    if (static_cast<double>(pivots.size() + 1) * step_work > kMaxFactorWork) return false;
     used[static_cast<std::size_t>(best)] = 1;
     pivots.push_back(best);
     const Eigen::VectorXd l = W.col(best) / std::sqrt(largest);
@@ -75,11 +97,7 @@ bool analyse_block(const std::vector<const Entry*>& entries, int dim, double sig
     if (!used[static_cast<std::size_t>(a)]) rest.push_back(a);
   face.pivots.clear();
   for (int p : pivots) face.pivots.push_back(support[static_cast<std::size_t>(p)]);
-  std::vector<char> is_pivot(static_cast<std::size_t>(dim), 0);
-  for (int p : face.pivots) is_pivot[static_cast<std::size_t>(p)] = 1;
-  face.kept.clear();
-  for (int u = 0; u < dim; ++u)
-    if (!is_pivot[static_cast<std::size_t>(u)]) face.kept.push_back(u);
+  face.kept = complement(face.pivots, dim);
   face.coupled.clear();
   for (int a : rest) {
     const int u = support[static_cast<std::size_t>(a)];
@@ -127,7 +145,9 @@ std::optional<FaceReduction> face_of_constraint(const Problem& problem, int i, c
   for (const auto& [block, in_block] : by_block) {
     FaceBlock face;
     face.block = block;
-    if (!analyse_block(in_block, problem.blocks[static_cast<std::size_t>(block)].dim, sign, face)) return std::nullopt;
+    const Block& b = problem.blocks[static_cast<std::size_t>(block)];
+    if (b.kind == BlockKind::lp) analyse_lp_block(in_block, b.dim, sign, face);
+    else if (!analyse_block(in_block, b.dim, sign, face)) return std::nullopt;
     fr.rank += static_cast<int>(face.pivots.size());
     face_index[static_cast<std::size_t>(block)] = static_cast<int>(fr.faces.size());
     fr.faces.push_back(std::move(face));
@@ -240,6 +260,7 @@ Eigen::MatrixXd project(const FaceBlock& face, const Eigen::MatrixXd& M) {
   }
   for (Eigen::Index q = 0; q < r; ++q)
     for (Eigen::Index p = 0; p < r; ++p) MPP(p, q) = M(face.pivots[static_cast<std::size_t>(p)], face.pivots[static_cast<std::size_t>(q)]);
+  if (face.coupled.empty()) return out;
   const Eigen::MatrixXd RtMPN = face.R.transpose() * MPN;             // coupled × N
   const Eigen::MatrixXd RtMPPR = face.R.transpose() * MPP * face.R;   // coupled × coupled
   for (std::size_t a = 0; a < face.coupled.size(); ++a) {
@@ -270,6 +291,11 @@ std::vector<Eigen::MatrixXd> lift_dual(const Problem& original, const FaceReduct
     out[k] = Eigen::MatrixXd::Zero(n, n);
     if (face.reduced_block < 0) continue;
     const Eigen::MatrixXd& Yh = reduced[static_cast<std::size_t>(face.reduced_block)];
+    if (face.lp) {  // diagonal: the kept coordinates' entries, 0 on the pivots
+      for (std::size_t a = 0; a < face.kept.size(); ++a)
+        out[k](face.kept[a], face.kept[a]) = Yh(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(a));
+      continue;
+    }
     const auto nk = static_cast<Eigen::Index>(face.kept.size()), r = static_cast<Eigen::Index>(face.pivots.size());
     Eigen::MatrixXd coupled_rows(static_cast<Eigen::Index>(face.coupled.size()), nk);
     for (std::size_t a = 0; a < face.coupled.size(); ++a) coupled_rows.row(static_cast<Eigen::Index>(a)) = Yh.row(face.coupled[a]);
@@ -317,40 +343,61 @@ Result lift_result(const Problem& original, const FaceReduction& fr, const Resul
   s.x = Eigen::VectorXd::Zero(m);
   for (int j = 0, k = 0; j < m; ++j)
     if (j != fr.variable) s.x[j] = rs.x.size() == m - 1 ? rs.x[k++] : 0.0;
-  s.Y = lift_dual(original, fr, rs.Y);
+  // A solution part the reduced result lacks is taken as zero (the solver fills them all).
+  const std::size_t nr = fr.reduced.blocks.size();
+  std::vector<Eigen::MatrixXd> zeros;
+  if (rs.Z.size() != nr || rs.Y.size() != nr)
+    for (const Block& b : fr.reduced.blocks) zeros.push_back(Eigen::MatrixXd::Zero(b.dim, b.dim));
+  const std::vector<Eigen::MatrixXd>& rz = rs.Z.size() == nr ? rs.Z : zeros;
+  s.Y = lift_dual(original, fr, rs.Y.size() == nr ? rs.Y : zeros);
   // Z: Z₀ = Σ_{j≠i} xⱼFⱼ − F₀ on the touched blocks, then xᵢ.  In the basis T = [V, E] (E: the
   // unit vectors of P), Tᵀ Z T = [[Ẑ, B], [Bᵀ, C₀ + xᵢ·F_PP]] with B = Vᵀ Z₀ E and C₀ = Z₀_PP,
   // once Z's N×N part is moved to make Vᵀ Z V = Ẑ (T⁻¹ maps u to (u_N, u_P − R u_N), so that
   // move is T⁻ᵀ diag(Ẑ − VᵀZ₀V, 0) T⁻¹, Ẑ − VᵀZ₀V placed on N×N).  With Ẑ ≻ 0 (an interior
   // iterate), Z ⪰ 0 exactly when s·xᵢ·G ⪰ H = BᵀẐ⁻¹B − C₀ (G = s·F_PP ≻ 0), i.e. when
-  // s·xᵢ ≥ t = λmax(L_G⁻¹ H L_G⁻ᵀ) over the blocks; s·xᵢ = 2t leaves Z ⪰ t·G on that complement.
+  // s·xᵢ ≥ t = λmax(L_G⁻¹ H L_G⁻ᵀ) over the blocks.  An LP block is diagonal: B = 0, and there
+  // t = max over its pivots of −Z₀ₚₚ/gₚ, dense work none.
   std::vector<int> face_index(nb, -1);
   for (std::size_t f = 0; f < fr.faces.size(); ++f) face_index[static_cast<std::size_t>(fr.faces[f].block)] = static_cast<int>(f);
-  std::vector<Eigen::MatrixXd> Z0(nb), Fi(nb);
+  std::vector<Eigen::MatrixXd> Z0(nb), Fi(nb);  // dense, on the touched PSD blocks
+  std::vector<Eigen::VectorXd> z0_lp(nb), fi_lp(nb);  // diagonals, on the touched LP blocks
   for (const FaceBlock& face : fr.faces) {
-    const int n = original.blocks[static_cast<std::size_t>(face.block)].dim;
-    Z0[static_cast<std::size_t>(face.block)] = Eigen::MatrixXd::Zero(n, n);
-    Fi[static_cast<std::size_t>(face.block)] = Eigen::MatrixXd::Zero(n, n);
+    const auto k = static_cast<std::size_t>(face.block);
+    const int n = original.blocks[k].dim;
+    if (face.lp) {
+      z0_lp[k] = fi_lp[k] = Eigen::VectorXd::Zero(n);
+    } else {
+      Z0[k] = Fi[k] = Eigen::MatrixXd::Zero(n, n);
+    }
   }
   for (const Entry& e : original.entries) {
     const auto k = static_cast<std::size_t>(e.block);
     if (face_index[k] < 0) continue;
-    Eigen::MatrixXd& target = e.matrix == i ? Fi[k] : Z0[k];
     const double coefficient = e.matrix == i ? 1.0 : e.matrix == 0 ? -1.0 : s.x[e.matrix - 1];
+    if (fr.faces[static_cast<std::size_t>(face_index[k])].lp) {
+      (e.matrix == i ? fi_lp[k] : z0_lp[k])[e.row] += coefficient * e.value;
+      continue;
+    }
+    Eigen::MatrixXd& target = e.matrix == i ? Fi[k] : Z0[k];
     target(e.row, e.col) += coefficient * e.value;
     if (e.row != e.col) target(e.col, e.row) += coefficient * e.value;
   }
-  const bool have_z = rs.Z.size() == fr.reduced.blocks.size();
-  // Per touched block: B, C₀ and L_G, once.
+  // Per touched PSD block: B, C₀ and L_G, once; the LP blocks' bound on t.
   struct Lift {
     const FaceBlock* face;
     Eigen::MatrixXd B, C0, LG;
     const Eigen::MatrixXd* Zh = nullptr;  // Ẑ, when the block stays
   };
   std::vector<Lift> lifts;
-  bool any_zh = false;  // a touched block stays
+  double t_lp = 0;
   for (const FaceBlock& face : fr.faces) {
-    const Eigen::MatrixXd& z0 = Z0[static_cast<std::size_t>(face.block)];
+    const auto k = static_cast<std::size_t>(face.block);
+    if (face.lp) {
+      for (std::size_t p = 0; p < face.pivots.size(); ++p)
+        t_lp = std::max(t_lp, -z0_lp[k][face.pivots[p]] / face.g[static_cast<Eigen::Index>(p)]);
+      continue;
+    }
+    const Eigen::MatrixXd& z0 = Z0[k];
     const auto r = static_cast<Eigen::Index>(face.pivots.size()), nk = static_cast<Eigen::Index>(face.kept.size());
     Lift lift{&face, Eigen::MatrixXd(nk, r), Eigen::MatrixXd(r, r), Eigen::LLT<Eigen::MatrixXd>(face.G).matrixL()};
     for (Eigen::Index q = 0; q < r; ++q) {
@@ -358,21 +405,20 @@ Result lift_result(const Problem& original, const FaceReduction& fr, const Resul
       for (Eigen::Index p = 0; p < r; ++p) lift.C0(p, q) = z0(face.pivots[static_cast<std::size_t>(p)], pq);
       for (Eigen::Index a = 0; a < nk; ++a) lift.B(a, q) = z0(face.kept[static_cast<std::size_t>(a)], pq);
     }
-    const Eigen::MatrixXd RtC0 = face.R.transpose() * lift.C0;
-    for (std::size_t a = 0; a < face.coupled.size(); ++a) lift.B.row(face.coupled[a]) += RtC0.row(static_cast<Eigen::Index>(a));
-    if (face.reduced_block >= 0 && have_z) {
-      lift.Zh = &rs.Z[static_cast<std::size_t>(face.reduced_block)];
-      any_zh = true;
+    if (!face.coupled.empty()) {
+      const Eigen::MatrixXd RtC0 = face.R.transpose() * lift.C0;
+      for (std::size_t a = 0; a < face.coupled.size(); ++a) lift.B.row(face.coupled[a]) += RtC0.row(static_cast<Eigen::Index>(a));
     }
+    if (face.reduced_block >= 0) lift.Zh = &rz[static_cast<std::size_t>(face.reduced_block)];
     lifts.push_back(std::move(lift));
   }
-  // s·xᵢ = t(δ) = max over the blocks of λmax(L_G⁻¹ H L_G⁻ᵀ), H = Bᵀ(Ẑ + δI)⁻¹B − C₀: then Tᵀ(Z + Δ)T
-  // ⪰ 0 for a Δ of size δ, so Z misses PSD by O(δ).  δ = 0 gives the least xᵢ for Ẑ itself,
-  // but Ẑ near the optimum is nearly singular and that xᵢ large (gpp100: 2.3e6, where λmin(Z)
-  // can only be resolved to ε‖Z‖ ≈ 1.5e-8); a larger δ trades a smaller xᵢ for O(δ).  NaN when
-  // Ẑ + δI is not numerically positive definite.
+  // s·xᵢ = t(δ): the LP bound and, over the PSD blocks, λmax(L_G⁻¹ H L_G⁻ᵀ) with H = Bᵀ(Ẑ + δI)⁻¹B
+  // − C₀.  Then Tᵀ(Z + Δ)T ⪰ 0 for a Δ of size δ, so Z misses PSD by O(δ).  δ = 0 gives the
+  // least xᵢ for Ẑ itself, but Ẑ near the optimum is nearly singular and that xᵢ large (gpp100:
+  // 2.3e6, where λmin(Z) can only be resolved to ε‖Z‖ ≈ 1.5e-8); a larger δ trades a smaller xᵢ
+  // for O(δ).  NaN when Ẑ + δI is not numerically positive definite.
   auto t_for = [&](double delta) {
-    double t = 0;
+    double t = t_lp;
     for (const Lift& lift : lifts) {
       Eigen::MatrixXd H = -lift.C0;
       if (lift.Zh) {
@@ -388,74 +434,58 @@ Result lift_result(const Problem& original, const FaceReduction& fr, const Resul
     }
     return t;
   };
-  // Z for s·xᵢ = t on the touched blocks, Z's N×N part moved to make Vᵀ Z V = Ẑ.
-  s.Z.assign(nb, Eigen::MatrixXd());
-  auto form_z = [&](double t) {
-    s.x[fr.variable] = fr.sign * t;
-    for (const Lift& lift : lifts) {
-      const FaceBlock& face = *lift.face;
-      const auto k = static_cast<std::size_t>(face.block);
-      Eigen::MatrixXd z = Z0[k] + s.x[fr.variable] * Fi[k];
-      if (lift.Zh) {
-        const Eigen::MatrixXd move = *lift.Zh - project(face, Z0[k]);
-        for (std::size_t b = 0; b < face.kept.size(); ++b)
-          for (std::size_t a = 0; a < face.kept.size(); ++a)
-            z(face.kept[a], face.kept[b]) += move(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
-      }
-      s.Z[k] = std::move(z);
-    }
-  };
-  // δ from Ẑ's scale down by decades, chosen to balance the two ways Z misses PSD: by O(δ)
-  // (above; measured on gpp100, about δ/2), and by the rounding of a Z with a large xᵢ, about
-  // ε‖Z‖ ≥ ε·|xᵢ|·‖Fᵢ‖ (gpp100: δ = 0 gives xᵢ = 2.3e6 and λmin(Z) = −1.5e-8, δ = 1e-9·‖Ẑ‖
-  // gives 1.0e5 and −4.8e-10, 1e-8·‖Ẑ‖ 1.1e4 and −4.9e-9).  The δ with the least δ + ε·|t|·‖Fᵢ‖.
-  double fi_norm = 0;
-  for (const FaceBlock& face : fr.faces) fi_norm = std::max(fi_norm, Fi[static_cast<std::size_t>(face.block)].norm());
-  // δ relative to the scale of DIMACS error 4, 1 + max |F₀| (not Ẑ's: a lifted Ẑ carries the
-  // large xᵢ of its own face).
+  // δ by decades from 10⁻²(1 + max |F₀|) (DIMACS error 4's scale) down, chosen to balance the two
+  // ways Z misses PSD: by O(δ) (about δ/2 on gpp100) and by the rounding of a Z with a large xᵢ,
+  // about ε‖Z‖ ≥ ε·|xᵢ|·‖Fᵢ‖ (gpp100: δ = 0 gives xᵢ = 2.3e6 and λmin(Z) = −1.5e-8, δ = 1e-9
+  // gives 1.0e5 and −4.8e-10, δ = 1e-8 1.1e4 and −4.9e-9).  The δ with the least
+  // δ + ε·|t|·‖Fᵢ‖.  (Where the original optimum is not attained t grows like 1/δ, and the
+  // balance leaves Z short of PSD by about √(ε·|t|δ·‖Fᵢ‖), whatever the tolerance.)
   double f0_norm = 0;
   for (const Entry& e : original.entries)
     if (e.matrix == 0) f0_norm = std::max(f0_norm, std::fabs(e.value));
-  const double z_scale = any_zh ? 1 + f0_norm : 0.0;
-  std::vector<double> ts;  // t(δ) for δ falling by decades, the finite ones
-  std::size_t best = 0;
-  double best_score = std::numeric_limits<double>::infinity();
-  for (double delta = 1e-2 * z_scale; delta >= 1e-16 * z_scale && delta > 0; delta *= 0.1)
-    if (const double t = t_for(delta); std::isfinite(t)) {
-      const double score = delta + std::numeric_limits<double>::epsilon() * std::fabs(t) * fi_norm;
-      if (score < best_score) best_score = score, best = ts.size();
-      ts.push_back(t);
-    }
-  if (!any_zh) ts = {t_for(0.0)};  // no Ẑ: every touched block left the problem
-  // An Ẑ that is not itself numerically positive definite (a lifted one, from a face inside a
-  // face) misses PSD by more than the balance above assumes: there the best of that δ and its
-  // two neighbours by the measured λmin(Z).
-  const bool definite = std::all_of(lifts.begin(), lifts.end(), [](const Lift& lift) {
-    return !lift.Zh || Eigen::LLT<Eigen::MatrixXd>(*lift.Zh).info() == Eigen::Success;
-  });
-  if (!definite && ts.size() > 1) {
-    auto lowest = [&] {
-      double low = std::numeric_limits<double>::infinity();
-      for (const Lift& lift : lifts)
-        low = std::min(low, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(s.Z[static_cast<std::size_t>(lift.face->block)],
-                                                                           Eigen::EigenvaluesOnly).eigenvalues()[0]);
-      return low;
-    };
-    double best_low = -std::numeric_limits<double>::infinity();
-    const std::size_t centre = best;
-    for (std::size_t c = centre > 0 ? centre - 1 : 0; c <= std::min(centre + 1, ts.size() - 1); ++c) {
-      form_z(ts[c]);
-      if (const double low = lowest(); low > best_low) best_low = low, best = c;
-    }
+  double fi_norm = 0;
+  for (const Lift& lift : lifts) fi_norm = std::max(fi_norm, Fi[static_cast<std::size_t>(lift.face->block)].norm());
+  const bool any_zh = std::any_of(lifts.begin(), lifts.end(), [](const Lift& lift) { return lift.Zh != nullptr; });
+  double t = t_for(0.0);
+  if (any_zh) {
+    double best_score = std::numeric_limits<double>::infinity();
+    for (double delta = 1e-2 * (1 + f0_norm); delta >= 1e-16 * (1 + f0_norm); delta *= 0.1)
+      if (const double candidate = t_for(delta); std::isfinite(candidate)) {
+        const double score = delta + std::numeric_limits<double>::epsilon() * std::fabs(candidate) * fi_norm;
+        if (score < best_score) best_score = score, t = candidate;
+      }
   }
-  form_z(ts.empty() || !std::isfinite(ts[best]) ? 0.0 : ts[best]);
+  if (!std::isfinite(t)) t = t_lp;
+  s.x[fr.variable] = fr.sign * t;
+  // Z for that xᵢ: on the touched blocks Z₀ + xᵢFᵢ, with its N×N part moved to make Vᵀ Z V = Ẑ.
+  s.Z.assign(nb, Eigen::MatrixXd());
   for (std::size_t k = 0; k < nb; ++k) {
-    if (face_index[k] >= 0) continue;
-    if (have_z) s.Z[k] = rs.Z[static_cast<std::size_t>(fr.block_map[k])];
-    else s.Z[k] = Eigen::MatrixXd::Zero(original.blocks[k].dim, original.blocks[k].dim);
+    const int n = original.blocks[k].dim;
+    if (face_index[k] < 0) {
+      s.Z[k] = rz[static_cast<std::size_t>(fr.block_map[k])];
+      continue;
+    }
+    const FaceBlock& face = fr.faces[static_cast<std::size_t>(face_index[k])];
+    if (face.lp) {
+      Eigen::VectorXd d = z0_lp[k] + s.x[fr.variable] * fi_lp[k];
+      if (face.reduced_block >= 0)
+        for (std::size_t a = 0; a < face.kept.size(); ++a)
+          d[face.kept[a]] = rz[static_cast<std::size_t>(face.reduced_block)](static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(a));
+      s.Z[k] = Eigen::MatrixXd::Zero(n, n);
+      s.Z[k].diagonal() = d;
+      continue;
+    }
+    Eigen::MatrixXd z = Z0[k] + s.x[fr.variable] * Fi[k];
+    if (face.reduced_block >= 0) {
+      const Eigen::MatrixXd move = rz[static_cast<std::size_t>(face.reduced_block)] - project(face, Z0[k]);
+      for (std::size_t b = 0; b < face.kept.size(); ++b)
+        for (std::size_t a = 0; a < face.kept.size(); ++a)
+          z(face.kept[a], face.kept[b]) += move(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
+    }
+    s.Z[k] = std::move(z);
   }
   // The certificate of primal infeasibility, lifted like Y: ⟨Fᵢ, V Ŷ Vᵀ⟩ = 0, the rest as before.
-  if (!rs.primal_infeasibility_certificate.empty()) {
+  if (rs.primal_infeasibility_certificate.size() == fr.reduced.blocks.size()) {
     s.primal_infeasibility_certificate = lift_dual(original, fr, rs.primal_infeasibility_certificate);
     const Eigen::VectorXd products = inner_products(original, s.primal_infeasibility_certificate);
     s.certificate_residual = products[0] > 0 ? products.tail(m).norm() / products[0] : std::numeric_limits<double>::infinity();

@@ -30,7 +30,9 @@ struct FaceBlock {
   std::vector<int> kept;    // N, ascending: original coordinate kept[a] is reduced coordinate a
   std::vector<int> coupled; // the reduced coordinates whose column of R may be nonzero (Fᵢ's support)
   Eigen::MatrixXd R;        // |P|×|coupled|: u_P = R u_coupled on null(Fᵢ)
-  Eigen::MatrixXd G;        // s·F_PP, positive definite
+  Eigen::MatrixXd G;        // s·F_PP, positive definite (a PSD block)
+  bool lp = false;          // an LP block: R is empty, and G diagonal, held in g
+  Eigen::VectorXd g;
 };
 
 struct FaceReduction {
@@ -43,7 +45,12 @@ struct FaceReduction {
 };
 
 // The first constraint that certifies a face, and the problem reduced to it; nullopt when there
-// is none (or when reducing would leave a constraint with no data, or no block at all).
+// is none (or when reducing would leave a constraint with no data, or no block at all).  A PSD
+// block's support S of Fᵢ is factored densely, O(|P|·|S|²) multiply–adds in an |S|×|S| matrix:
+// a support of more than kMaxFactorOrder coordinates, or a factorization of more than
+// kMaxFactorWork, is not looked at (a rank-one Fᵢ on a block of order 4000 is, in 128 MB).
+inline constexpr int kMaxFactorOrder = 4000;
+inline constexpr double kMaxFactorWork = 4e8;
 std::optional<FaceReduction> find_face_reduction(const Problem& problem);
 
 // A result of the reduced problem in the original one: x with xᵢ chosen so that Z ⪰ 0, Y = V Ŷ Vᵀ,

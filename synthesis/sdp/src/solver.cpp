@@ -1912,40 +1912,52 @@ Result solve(const Problem& problem, const Settings& settings, std::ostream* log
   std::optional<detail::FaceReduction> face;
   if (settings.facial_reduction) face = detail::find_face_reduction(problem);
   if (!face) return solve_unreduced(problem, settings, log, start);
-  // Facial reduction (docs/sdp.md): the problem on the face, reduced again if it has a face of
-  // its own, and its result lifted back and judged by the original problem's errors.
+  // Facial reduction (docs/sdp.md): the problem on the face, its result lifted back and judged
+  // by the original problem's errors.  One face: a face inside it is solved as it is (each lift
+  // rounds the errors again, and the x it sets grows like 1/δ where the optimum is not attained).
   const bool verbose = log && settings.verbosity > 0;
   const std::string name = std::to_string(face->variable + 1);
   if (verbose)
     *log << "     facial reduction: c" << name << " = 0 and F" << name << (face->sign > 0 ? " >= 0" : " <= 0")
          << " (rank " << face->rank << "): Y lies in a face; solving without x" << name << '\n';
+  // The time left of the limit, at least a trace (0 would mean none).
+  auto time_left = [&] {
+    Settings left = settings;
+    if (settings.time_limit_seconds > 0)
+      left.time_limit_seconds = std::max(settings.time_limit_seconds - seconds_since(start), 1e-9);
+    return left;
+  };
   // To half the tolerance on the face: lifting a solution rounds its errors again (a large xᵢ;
   // a generated gpp124 at 9.999e-9 on the face had 1.003e-8 lifted).
-  Settings on_face = settings;
+  Settings on_face = time_left();
   on_face.tolerance = 0.5 * settings.tolerance;
-  if (settings.time_limit_seconds > 0)
-    on_face.time_limit_seconds = std::max(settings.time_limit_seconds - seconds_since(start), 1e-9);
+  on_face.facial_reduction = false;
   const Result reduced = solve(face->reduced, on_face, log);
+  const Status before = reduced.info.status;
   std::optional<Result> lifted;
   std::string why_not;
-  if (reduced.info.status == Status::dual_infeasible) {
+  if (before == Status::dual_infeasible) {
     why_not = "on the face: dual-infeasible, a certificate that is not lifted";
   } else {
     lifted = detail::lift_result(problem, *face, reduced);
-    lifted->info.facial_reductions = reduced.info.facial_reductions + 1;
+    lifted->info.facial_reductions = 1;
     const double worst = largest_error(lifted->info.dimacs);
-    const Status before = reduced.info.status;
     if (before == Status::primal_infeasible) {
       if (!(lifted->solution.certificate_residual <= settings.infeasibility_tolerance))
         why_not = "the lifted certificate's residual is above the tolerance";
     } else {
-      lifted->info.status = judged_by_errors(before, worst, settings);
-      // (judged_by_errors leaves a solved-inaccurate run's status as it is whatever its errors.)
-      const bool accurate = lifted->info.status == Status::solved ||
-                            (lifted->info.status == Status::solved_inaccurate && worst <= settings.inaccurate_tolerance);
-      if (!accurate && (before == Status::solved || before == Status::solved_inaccurate || before == Status::numerical_error)) {
+      // judged_by_errors leaves a solved-inaccurate status as it is whatever the errors; a lift
+      // that misses the inaccurate tolerance is not.
+      Status after = judged_by_errors(before, worst, settings);
+      if (after == Status::solved_inaccurate && worst > settings.inaccurate_tolerance) after = Status::numerical_error;
+      lifted->info.status = after;
+      // Worse than on the face (or a face that failed by itself): the problem as given, too.
+      const bool worse = (before == Status::solved && after != Status::solved) ||
+                         (before == Status::solved_inaccurate && after != Status::solved && after != Status::solved_inaccurate) ||
+                         before == Status::numerical_error;
+      if (worse) {
         std::ostringstream s;
-        s << "on the face: " << to_string(before) << "; lifted, largest error " << worst;
+        s << "on the face: " << to_string(before) << "; lifted: " << to_string(after) << ", largest error " << worst;
         why_not = s.str();
       }
     }
@@ -1958,11 +1970,13 @@ Result solve(const Problem& problem, const Settings& settings, std::ostream* log
     lifted->info.seconds = seconds_since(start);
     if (why_not.empty()) return std::move(*lifted);
   }
-  // The original problem, as if there were no face; the lifted result only if it is better.
+  // The original problem, as if there were no face, in the time left; the lifted result
+  // instead only if it is not an infeasibility claim and has the smaller largest error.
   if (verbose) *log << "     facial reduction given up (" << why_not << "): solving the original problem\n";
-  Result plain = solve_unreduced(problem, settings, log, start);
+  Result plain = solve_unreduced(problem, time_left(), log, start);
   const Status p = plain.info.status;
-  if (lifted && p != Status::solved && p != Status::primal_infeasible && p != Status::dual_infeasible &&
+  if (lifted && lifted->info.status != Status::primal_infeasible && p != Status::solved &&
+      p != Status::primal_infeasible && p != Status::dual_infeasible &&
       largest_error(lifted->info.dimacs) < largest_error(plain.info.dimacs)) {
     lifted->info.seconds = seconds_since(start);
     return std::move(*lifted);

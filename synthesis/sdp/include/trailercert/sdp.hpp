@@ -126,7 +126,7 @@ struct Settings {
   // semidefinite, so that ⟨Fᵢ, Y⟩ = 0 puts Y in null(Fᵢ) and Y has no interior (SDPLIB's gpp).
   // The problem without xᵢ, on that face, is solved instead and its result lifted back, xᵢ
   // chosen to make Z ⪰ 0; the errors are those of the original problem (docs/sdp.md, "Facial
-  // reduction").  Repeated while such a constraint remains.
+  // reduction").  One face per solve: a face inside it is solved as it is.
   bool facial_reduction = true;
   LinearSolver linear_solver = LinearSolver::automatic;
   double sparse_density_threshold = 0.2;  // automatic: CHOLMOD when the Schur pattern is sparser
@@ -186,7 +186,7 @@ struct Info {
                                   // three phases: of the solve whose result this is)
   bool sparse_schur = false;      // CHOLMOD was used
   bool extended_precision = false;  // the result is the extended-precision solve's (Settings::precision)
-  int facial_reductions = 0;        // constraints removed by facial reduction (Settings::facial_reduction)
+  int facial_reductions = 0;        // 1 when solved on a face (Settings::facial_reduction), else 0
   std::string message;            // why it stopped, in words
 
   std::string FullReport() const;
