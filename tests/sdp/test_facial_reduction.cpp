@@ -178,67 +178,87 @@ TEST(FacialReduction, GraphPartitionsSolvedOnTheFaceMatchTheProblemAsGiven) {
   std::printf("graph partitions n = 30, 50, double: %d iterations on the face, %d as given\n", on_face, as_given);
 }
 
-// F₁ ⪯ 0, definite on a whole block and negative on an LP coordinate: Y's block is 0 and leaves
-// the problem, and so does that coordinate of the LP block; x₁ < 0 makes Z ⪰ 0 again.  A problem
-// with a strictly feasible x₀ (Z(x₀) = I) and a dual point Y₀ that is zero on that block and
-// coordinate only.
-TEST(FacialReduction, ANegativeDefiniteConstraintRemovesItsBlockAndLpCoordinate) {
-  std::mt19937 rng(17);
-  std::normal_distribution<double> normal;
-  Problem p;
-  const int m = 5;
-  p.num_variables = m;
-  p.blocks = {{BlockKind::psd, 3}, {BlockKind::psd, 4}, {BlockKind::lp, 3}};
-  MatrixXd M(3, 3);
-  for (int a = 0; a < 9; ++a) M.data()[a] = normal(rng);
-  const MatrixXd F1 = -(M * M.transpose() + MatrixXd::Identity(3, 3));
-  add_dense(p, 1, 0, F1);
-  p.add(1, 2, 1, 1, -2.0);
-  VectorXd x0(m);
-  for (int i = 0; i < m; ++i) x0[i] = normal(rng);
-  x0[0] = -5.0;  // Z's first block at x₁ = 0 is then far from PSD: the lift needs x₁ < 0
-  MatrixXd G(4, 4);
-  for (int a = 0; a < 16; ++a) G.data()[a] = normal(rng);
-  const MatrixXd Y0 = G * G.transpose() + MatrixXd::Identity(4, 4);  // on block 2; 0 on block 1
-  const VectorXd y0_lp = (VectorXd(3) << 1.0, 0.0, 2.0).finished();
-  // F₀ = Σ x₀ⱼFⱼ − I, so that Z(x₀) = I.
-  std::vector<MatrixXd> F0 = {x0[0] * F1 - MatrixXd::Identity(3, 3), -MatrixXd::Identity(4, 4),
-                              -MatrixXd::Identity(3, 3)};
-  F0[2](1, 1) += x0[0] * -2.0;
-  p.c = VectorXd::Zero(m);
-  for (int j = 2; j <= m; ++j) {
-    const MatrixXd A = random_symmetric(rng, 3), B = random_symmetric(rng, 4);
-    const MatrixXd D = random_symmetric(rng, 3).diagonal().asDiagonal();
-    add_dense(p, j, 0, A);
-    add_dense(p, j, 1, B);
-    add_dense(p, j, 2, D);
-    F0[0] += x0[j - 1] * A;
-    F0[1] += x0[j - 1] * B;
-    F0[2] += x0[j - 1] * D;
-    p.c[j - 1] = (B.array() * Y0.array()).sum() + D.diagonal().dot(y0_lp);
+// F₁ ⪯ 0 on two LP coordinates and, first, definite on a whole PSD block too: Y's block is 0 and
+// leaves the problem, and so do those coordinates of the LP block; x₁ < 0 makes Z ⪰ 0 again.  A
+// problem with a strictly feasible x₀ (Z(x₀) = I, x₀₁ = −5) and a dual point Y₀ that is zero on
+// that block and those coordinates only.  Second, F₁ on the LP coordinates alone: then their bound
+// on x₁ is the only one and binds, and Z is 0 at one of them.
+TEST(FacialReduction, ANegativeConstraintRemovesItsBlockAndLpCoordinates) {
+  for (bool on_psd_block : {true, false}) {
+    SCOPED_TRACE(on_psd_block ? "F1 on a PSD block and the LP block" : "F1 on the LP block");
+    std::mt19937 rng(17);
+    std::normal_distribution<double> normal;
+    Problem p;
+    const int m = 5;
+    p.num_variables = m;
+    p.blocks = {{BlockKind::psd, 3}, {BlockKind::psd, 4}, {BlockKind::lp, 3}};
+    MatrixXd M(3, 3);
+    for (int a = 0; a < 9; ++a) M.data()[a] = normal(rng);
+    const MatrixXd F1 = on_psd_block ? MatrixXd(-(M * M.transpose() + MatrixXd::Identity(3, 3))) : MatrixXd::Zero(3, 3);
+    add_dense(p, 1, 0, F1);
+    p.add(1, 2, 0, 0, -8.0);
+    p.add(1, 2, 1, 1, -5.0);
+    VectorXd x0(m);
+    for (int i = 0; i < m; ++i) x0[i] = normal(rng);
+    x0[0] = -5.0;  // Z at x₁ = 0 is then far from PSD: the lift needs x₁ < 0
+    MatrixXd G(4, 4);
+    for (int a = 0; a < 16; ++a) G.data()[a] = normal(rng);
+    const MatrixXd Y0 = G * G.transpose() + MatrixXd::Identity(4, 4);  // on block 2; 0 on block 1
+    MatrixXd H3(3, 3);
+    for (int a = 0; a < 9; ++a) H3.data()[a] = normal(rng);
+    const MatrixXd Y0_first = on_psd_block ? MatrixXd::Zero(3, 3) : MatrixXd(H3 * H3.transpose() + MatrixXd::Identity(3, 3));
+    const VectorXd y0_lp = (VectorXd(3) << 0.0, 0.0, 2.0).finished();
+    // F₀ = Σ x₀ⱼFⱼ − I, so that Z(x₀) = I.
+    std::vector<MatrixXd> F0 = {x0[0] * F1 - MatrixXd::Identity(3, 3), -MatrixXd::Identity(4, 4), -MatrixXd::Identity(3, 3)};
+    F0[2](0, 0) += x0[0] * -8.0;
+    F0[2](1, 1) += x0[0] * -5.0;
+    p.c = VectorXd::Zero(m);
+    for (int j = 2; j <= m; ++j) {
+      const MatrixXd A = random_symmetric(rng, 3), B = random_symmetric(rng, 4);
+      const MatrixXd D = random_symmetric(rng, 3).diagonal().asDiagonal();
+      add_dense(p, j, 0, A);
+      add_dense(p, j, 1, B);
+      add_dense(p, j, 2, D);
+      F0[0] += x0[j - 1] * A;
+      F0[1] += x0[j - 1] * B;
+      F0[2] += x0[j - 1] * D;
+      p.c[j - 1] = (A.array() * Y0_first.array()).sum() + (B.array() * Y0.array()).sum() + D.diagonal().dot(y0_lp);
+    }
+    for (int k = 0; k < 3; ++k) add_dense(p, 0, k, F0[static_cast<std::size_t>(k)]);
+    const auto face = detail::find_face_reduction(p);
+    ASSERT_TRUE(face.has_value());
+    EXPECT_EQ(face->sign, -1.0);
+    EXPECT_EQ(face->rank, on_psd_block ? 5 : 2);
+    ASSERT_EQ(face->reduced.blocks.size(), on_psd_block ? 2u : 3u);
+    EXPECT_EQ(face->reduced.blocks.back().kind, BlockKind::lp);
+    EXPECT_EQ(face->reduced.blocks.back().dim, 1);
+    const Result r = solve(p);
+    Settings s;
+    s.facial_reduction = false;
+    const Result plain = solve(p, s);
+    ASSERT_EQ(r.info.status, Status::solved) << r.info.FullReport();
+    ASSERT_EQ(plain.info.status, Status::solved) << plain.info.FullReport();
+    EXPECT_EQ(r.info.facial_reductions, 1);
+    EXPECT_EQ(r.info.message.find("facial reduction tried"), std::string::npos) << r.info.message;  // the face's result
+    EXPECT_NEAR(r.info.primal_objective, plain.info.primal_objective, 1e-7 * (1 + std::fabs(plain.info.primal_objective)));
+    if (on_psd_block) {
+      EXPECT_EQ(r.solution.Y[0], MatrixXd::Zero(3, 3));
+    }
+    EXPECT_EQ(r.solution.Y[2](0, 0), 0.0);
+    EXPECT_EQ(r.solution.Y[2](1, 1), 0.0);
+    EXPECT_NEAR(r.solution.Y[2](2, 2), plain.solution.Y[2](2, 2), 1e-6 * (1 + plain.solution.Y[2](2, 2)));
+    EXPECT_LT(r.solution.x[0], 0.0);
+    EXPECT_LE(worst_of(dimacs_errors(p, r.solution.x, r.solution.Z, r.solution.Y)), 1e-8);
+    const auto Z = combine(p, [&](int i) { return i == 0 ? -1.0 : r.solution.x[i - 1]; });
+    EXPECT_GE(min_eigenvalue(Z), -1e-9);
+    // Z's kept LP coordinate is the face's (Vᵀ Z V = Ẑ).
+    EXPECT_NEAR(r.solution.Z[2](2, 2), Z[2](2, 2), 1e-8 * (1 + std::fabs(Z[2](2, 2))));
+    if (!on_psd_block) {  // the LP bound binds: Z is 0 on one of the two coordinates (to rounding), ≥ 0 on both
+      const double binding = std::min(Z[2](0, 0), Z[2](1, 1));
+      EXPECT_GE(binding, -1e-12 * (1 + std::fabs(r.solution.x[0])));
+      EXPECT_LE(binding, 1e-12 * (1 + std::fabs(r.solution.x[0])) * 10);
+    }
   }
-  for (int k = 0; k < 3; ++k) add_dense(p, 0, k, F0[static_cast<std::size_t>(k)]);
-  const auto face = detail::find_face_reduction(p);
-  ASSERT_TRUE(face.has_value());
-  EXPECT_EQ(face->sign, -1.0);
-  EXPECT_EQ(face->rank, 4);
-  ASSERT_EQ(face->reduced.blocks.size(), 2u);
-  EXPECT_EQ(face->reduced.blocks[1].kind, BlockKind::lp);
-  EXPECT_EQ(face->reduced.blocks[1].dim, 2);
-  const Result r = solve(p);
-  Settings s;
-  s.facial_reduction = false;
-  const Result plain = solve(p, s);
-  ASSERT_EQ(r.info.status, Status::solved) << r.info.FullReport();
-  ASSERT_EQ(plain.info.status, Status::solved) << plain.info.FullReport();
-  EXPECT_EQ(r.info.facial_reductions, 1);
-  EXPECT_NEAR(r.info.primal_objective, plain.info.primal_objective, 1e-7 * (1 + std::fabs(plain.info.primal_objective)));
-  EXPECT_EQ(r.solution.Y[0], MatrixXd::Zero(3, 3));
-  EXPECT_EQ(r.solution.Y[2](1, 1), 0.0);
-  EXPECT_LT(r.solution.x[0], 0.0);
-  EXPECT_LE(worst_of(dimacs_errors(p, r.solution.x, r.solution.Z, r.solution.Y)), 1e-8);
-  const auto Z = combine(p, [&](int i) { return i == 0 ? -1.0 : r.solution.x[i - 1]; });
-  EXPECT_GE(min_eigenvalue(Z), -1e-9);
 }
 
 // A time limit that the solve on the face reaches: its status, lifted, with the face counted;
@@ -374,7 +394,7 @@ TEST(FacialReduction, RandomFacesAreNeverWorseThanTheProblemAsGiven) {
     EXPECT_GE(min_eigenvalue(r.solution.Y), -1e-12);
     EXPECT_LE(std::fabs(inner_products(p, r.solution.Y)[1]), 1e-9 * (1 + testing::max_abs(r.solution.Y)));
   }
-  EXPECT_GE(reduced, seeds / 3);
+  EXPECT_GE(reduced, 45);  // 53: a lift that goes wrong falls back, and the seed is not counted
   EXPECT_GE(solved_on_face, solved_as_given);
   std::printf("random faces: %d of %d seeds reduced; solved on the face %d, as given %d\n", reduced, seeds,
               solved_on_face, solved_as_given);

@@ -56,8 +56,8 @@ bool analyse_block(const std::vector<const Entry*>& entries, int dim, double sig
   std::sort(support.begin(), support.end());
   support.erase(std::unique(support.begin(), support.end()), support.end());
   const int s = static_cast<int>(support.size());
+  if (s > kMaxFactorOrder) return false;
   const double step_work = static_cast<double>(s) * s;  // one pivot's update
-  if (s > kMaxFactorOrder || step_work > kMaxFactorWork) return false;
   auto local = [&](int coordinate) {
     return static_cast<int>(std::lower_bound(support.begin(), support.end(), coordinate) - support.begin());
   };
@@ -191,6 +191,17 @@ std::optional<FaceReduction> face_of_constraint(const Problem& problem, int i, c
     for (std::size_t p = 0; p < face.pivots.size(); ++p)
       where[f][static_cast<std::size_t>(face.pivots[p])] = -1 - static_cast<int>(p);
   }
+  // The accumulation's cost first (kMaxReductionWork).
+  double work = 0;
+  for (const Entry& e : problem.entries) {
+    const auto k = static_cast<std::size_t>(e.block);
+    if (e.value == 0.0 || e.matrix == i || face_index[k] < 0) continue;
+    const auto f = static_cast<std::size_t>(face_index[k]);
+    const double nc = static_cast<double>(fr.faces[f].coupled.size());
+    const int wr = where[f][static_cast<std::size_t>(e.row)], wc = where[f][static_cast<std::size_t>(e.col)];
+    work += (wr >= 0 && wc >= 0) ? 1.0 : (wr < 0 && wc < 0) ? nc * (nc + 1) / 2 : nc;
+  }
+  if (work > kMaxReductionWork) return std::nullopt;
   std::vector<int> reduced_count(static_cast<std::size_t>(m) + 1, 0), original_count(static_cast<std::size_t>(m) + 1, 0);
   for (const Entry& e : problem.entries) {
     if (e.value == 0.0) continue;

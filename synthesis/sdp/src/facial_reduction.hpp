@@ -46,11 +46,15 @@ struct FaceReduction {
 
 // The first constraint that certifies a face, and the problem reduced to it; nullopt when there
 // is none (or when reducing would leave a constraint with no data, or no block at all).  A PSD
-// block's support S of Fᵢ is factored densely, O(|P|·|S|²) multiply–adds in an |S|×|S| matrix:
-// a support of more than kMaxFactorOrder coordinates, or a factorization of more than
-// kMaxFactorWork, is not looked at (a rank-one Fᵢ on a block of order 4000 is, in 128 MB).
+// block's support S of Fᵢ is factored densely, O(|P|·|S|²) multiply–adds in two |S|×|S|
+// matrices: a support of more than kMaxFactorOrder coordinates, or a factorization of more than
+// kMaxFactorWork, is not looked at (a rank-one Fᵢ on a block of order 4000 is, in 256 MB).  Nor
+// is a face whose reduced data would take more than kMaxReductionWork accumulated terms to form
+// (an entry of Fⱼ between two pivots spreads over |coupled|²/2 entries, one between a pivot and
+// a kept coordinate over |coupled|).
 inline constexpr int kMaxFactorOrder = 4000;
 inline constexpr double kMaxFactorWork = 4e8;
+inline constexpr double kMaxReductionWork = 3e7;
 std::optional<FaceReduction> find_face_reduction(const Problem& problem);
 
 // A result of the reduced problem in the original one: x with xᵢ chosen so that Z ⪰ 0, Y = V Ŷ Vᵀ,

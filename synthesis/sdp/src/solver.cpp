@@ -1973,11 +1973,16 @@ Result solve(const Problem& problem, const Settings& settings, std::ostream* log
   // The original problem, as if there were no face, in the time left; the lifted result
   // instead only if it is not an infeasibility claim and has the smaller largest error.
   if (verbose) *log << "     facial reduction given up (" << why_not << "): solving the original problem\n";
-  Result plain = solve_unreduced(problem, time_left(), log, start);
+  // (Timed from now: its extended retry takes what is left of this limit, counted from its start.)
+  Result plain = solve_unreduced(problem, time_left(), log, Clock::now());
+  plain.info.seconds = seconds_since(start);
   const Status p = plain.info.status;
   if (lifted && lifted->info.status != Status::primal_infeasible && p != Status::solved &&
       p != Status::primal_infeasible && p != Status::dual_infeasible &&
       largest_error(lifted->info.dimacs) < largest_error(plain.info.dimacs)) {
+    std::ostringstream s;
+    s << " (the problem as given: " << to_string(p) << ", largest error " << largest_error(plain.info.dimacs) << ")";
+    lifted->info.message += s.str();
     lifted->info.seconds = seconds_since(start);
     return std::move(*lifted);
   }
