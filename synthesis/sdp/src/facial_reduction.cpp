@@ -141,7 +141,8 @@ std::optional<FaceReduction> face_of_constraint(const Problem& problem, int i, c
   fr.variable = i - 1;
   fr.sign = sign;
   const std::size_t nb = problem.blocks.size();
-  std::vector<int> face_index(nb, -1);
+  fr.face_of_block.assign(nb, -1);
+  std::vector<int>& face_index = fr.face_of_block;
   for (const auto& [block, in_block] : by_block) {
     FaceBlock face;
     face.block = block;
@@ -290,8 +291,7 @@ std::vector<Eigen::MatrixXd> lift_dual(const Problem& original, const FaceReduct
   if (reduced.size() != fr.reduced.blocks.size()) return {};
   const std::size_t nb = original.blocks.size();
   std::vector<Eigen::MatrixXd> out(nb);
-  std::vector<int> face_index(nb, -1);
-  for (std::size_t f = 0; f < fr.faces.size(); ++f) face_index[static_cast<std::size_t>(fr.faces[f].block)] = static_cast<int>(f);
+  const std::vector<int>& face_index = fr.face_of_block;
   for (std::size_t k = 0; k < nb; ++k) {
     if (face_index[k] < 0) {
       out[k] = reduced[static_cast<std::size_t>(fr.block_map[k])];
@@ -368,8 +368,7 @@ Result lift_result(const Problem& original, const FaceReduction& fr, const Resul
   // iterate), Z ⪰ 0 exactly when s·xᵢ·G ⪰ H = BᵀẐ⁻¹B − C₀ (G = s·F_PP ≻ 0), i.e. when
   // s·xᵢ ≥ t = λmax(L_G⁻¹ H L_G⁻ᵀ) over the blocks.  An LP block is diagonal: B = 0, and there
   // t = max over its pivots of −Z₀ₚₚ/gₚ, dense work none.
-  std::vector<int> face_index(nb, -1);
-  for (std::size_t f = 0; f < fr.faces.size(); ++f) face_index[static_cast<std::size_t>(fr.faces[f].block)] = static_cast<int>(f);
+  const std::vector<int>& face_index = fr.face_of_block;
   std::vector<Eigen::MatrixXd> Z0(nb), Fi(nb);  // dense, on the touched PSD blocks
   std::vector<Eigen::VectorXd> z0_lp(nb), fi_lp(nb);  // diagonals, on the touched LP blocks
   for (const FaceBlock& face : fr.faces) {

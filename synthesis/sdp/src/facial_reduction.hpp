@@ -40,6 +40,7 @@ struct FaceReduction {
   double sign = 1;                // s
   int rank = 0;                   // Σ |P| over the blocks
   std::vector<FaceBlock> faces;   // the blocks Fᵢ touches, ascending
+  std::vector<int> face_of_block; // original block → its index in faces, −1 when Fᵢ misses it
   std::vector<int> block_map;     // original block → reduced block, −1 when removed
   Problem reduced;
 };

@@ -179,16 +179,12 @@ double largest_error(const std::array<double, 6>& dimacs) {
 
 // The status of a run that stopped with `status`, judged by the largest error of what it returns:
 // a best iterate that meets the tolerance after all (e.g. at the iteration limit) is solved, a
-// "solved" one that misses it is not.
+// "solved" or "solved-inaccurate" one that misses its tolerance is not (the table in docs/sdp.md).
 Status judged_by_errors(Status status, double worst, const Settings& settings) {
-  if (status == Status::solved && worst > settings.tolerance)
-    status = worst <= settings.inaccurate_tolerance ? Status::solved_inaccurate : Status::numerical_error;
-  if (status == Status::numerical_error || status == Status::max_iterations || status == Status::time_limit ||
-      status == Status::solved_inaccurate) {
-    if (worst <= settings.tolerance) status = Status::solved;
-    else if (worst <= settings.inaccurate_tolerance) status = Status::solved_inaccurate;
-  }
-  return status;
+  if (status == Status::primal_infeasible || status == Status::dual_infeasible) return status;
+  if (worst <= settings.tolerance) return Status::solved;
+  if (worst <= settings.inaccurate_tolerance) return Status::solved_inaccurate;
+  return status == Status::solved || status == Status::solved_inaccurate ? Status::numerical_error : status;
 }
 
 using Clock = std::chrono::steady_clock;
@@ -1946,10 +1942,7 @@ Result solve(const Problem& problem, const Settings& settings, std::ostream* log
       if (!(lifted->solution.certificate_residual <= settings.infeasibility_tolerance))
         why_not = "the lifted certificate's residual is above the tolerance";
     } else {
-      // judged_by_errors leaves a solved-inaccurate status as it is whatever the errors; a lift
-      // that misses the inaccurate tolerance is not.
-      Status after = judged_by_errors(before, worst, settings);
-      if (after == Status::solved_inaccurate && worst > settings.inaccurate_tolerance) after = Status::numerical_error;
+      const Status after = judged_by_errors(before, worst, settings);
       lifted->info.status = after;
       // Worse than on the face (or a face that failed by itself): the problem as given, too.
       const bool worse = (before == Status::solved && after != Status::solved) ||
