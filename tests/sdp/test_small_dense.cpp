@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <random>
@@ -111,6 +112,74 @@ TEST(SmallDense, SvdMatchesEigenAndKeepsSmallSingularValues) {
   one_sided_jacobi_svd<3>(zero, v, sigma);
   EXPECT_EQ(v, Fixed<3>::Identity());
   EXPECT_EQ(sigma.norm(), 0.0);
+}
+
+// Four SVDs at once (the NT scaling's batches) are four separate SVDs, bit for bit: the solver's
+// results must not depend on how its blocks were grouped.  Each batch mixes inputs that take
+// different numbers of sweeps (random, graded over 16 decades, rank-deficient, the identity,
+// zero, a NaN entry), and the idle lanes of a short batch hold the identity.
+template <int N>
+void check_svd_x4(std::mt19937& rng) {
+  SCOPED_TRACE(::testing::Message() << "N = " << N);
+  using Vector = Eigen::Matrix<double, N, 1>;
+  auto input = [&](int kind) -> Fixed<N> {
+    switch (kind % 7) {
+      case 0: return random_fixed<N>(rng, 0.0);
+      case 1: return random_fixed<N>(rng, 1.0);
+      case 2: {
+        Eigen::Matrix<double, N, 1> d;
+        for (int i = 0; i < N; ++i) d[i] = std::pow(10.0, -16.0 * i / (N - 1));
+        return random_fixed<N>(rng, 0.0) * d.asDiagonal();
+      }
+      case 3: {
+        Fixed<N> m = random_fixed<N>(rng, 0.0);
+        m.col(N / 2).setZero();
+        m.col(0) = m.col(N - 1);  // two equal columns as well
+        return m;
+      }
+      case 4: return Fixed<N>::Identity();
+      case 5: return Fixed<N>::Zero();
+      default: {
+        Fixed<N> m = random_fixed<N>(rng, 0.0);
+        m(N - 1, 0) = std::numeric_limits<double>::quiet_NaN();
+        return m;
+      }
+    }
+  };
+  auto same_bits = [](const auto& a, const auto& b) {
+    return std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
+  };
+  for (int trial = 0; trial < 200; ++trial) {
+    Fixed<N> b[4], v[4], b1[4], v1[4];
+    Vector sigma[4], sigma1[4];
+    const int used = 1 + trial % 4;
+    for (int l = 0; l < 4; ++l) {
+      b[l] = l < used ? input(static_cast<int>(rng() % 7)) : Fixed<N>::Identity();
+      b1[l] = b[l];
+      one_sided_jacobi_svd<N>(b1[l], v1[l], sigma1[l]);
+    }
+    Fixed<N>* const bp[4] = {&b[0], &b[1], &b[2], &b[3]};
+    Fixed<N>* const vp[4] = {&v[0], &v[1], &v[2], &v[3]};
+    Vector* const sp[4] = {&sigma[0], &sigma[1], &sigma[2], &sigma[3]};
+    one_sided_jacobi_svd_x4<N>(bp, vp, sp);
+    for (int l = 0; l < 4; ++l) {
+      SCOPED_TRACE(::testing::Message() << "trial " << trial << ", lane " << l);
+      ASSERT_TRUE(same_bits(b[l], b1[l]));
+      ASSERT_TRUE(same_bits(v[l], v1[l]));
+      ASSERT_TRUE(same_bits(sigma[l], sigma1[l]));
+    }
+  }
+}
+
+TEST(SmallDense, FourSvdsAtOnceAreBitForBitFourSeparateOnes) {
+  std::mt19937 rng(29);
+  check_svd_x4<2>(rng);
+  check_svd_x4<3>(rng);
+  check_svd_x4<4>(rng);
+  check_svd_x4<5>(rng);
+  check_svd_x4<6>(rng);
+  check_svd_x4<7>(rng);
+  check_svd_x4<8>(rng);
 }
 
 TEST(SmallDense, CholeskyReadsTheLowerTriangleOnly) {

@@ -10,6 +10,9 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <type_traits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 TRAILERCERT_SDP_DETAIL_BEGIN
 
@@ -107,6 +110,125 @@ void one_sided_jacobi_svd(Eigen::Matrix<Real, N, N>& B, Eigen::Matrix<Real, N, N
     if (!rotated) break;
   }
   sigma = B.colwise().norm().transpose();
+}
+
+// Four one_sided_jacobi_svd<N> at once, for the NT scaling of four blocks of the same order: the
+// rotations of one block form a single chain of divisions and square roots (each pair's rotation
+// needs the columns the previous one changed), so one SVD keeps the processor waiting; four
+// independent ones in the two lanes of two SSE2 registers fill those waits (in isolation 1.8–2.1
+// times faster per SVD for orders 4–8).  The results are bit for bit those of four separate calls
+// (tests/sdp/test_small_dense.cpp): each lane does the same operations in the same order —
+// the column sums in the order of Eigen's own SSE2 reduction of a fixed-size column (pairs of
+// entries, the pairs summed by halves, an odd last entry added at the end) — and a lane whose
+// pair is already orthogonal keeps its columns by a select, not by a rotation by 1 and 0.
+// The lockstep runs until every lane has had a sweep without a rotation (a lane that has
+// converged stays unchanged).  Elsewhere — long double, no SSE2 — four separate calls.
+namespace lanes {
+#if defined(__SSE2__)
+// Four doubles: lanes 0–1 in lo, 2–3 in hi.  A mask has all bits set in the lanes where it holds.
+struct Four {
+  __m128d lo, hi;
+};
+inline Four operator+(Four a, Four b) { return {_mm_add_pd(a.lo, b.lo), _mm_add_pd(a.hi, b.hi)}; }
+inline Four operator-(Four a, Four b) { return {_mm_sub_pd(a.lo, b.lo), _mm_sub_pd(a.hi, b.hi)}; }
+inline Four operator*(Four a, Four b) { return {_mm_mul_pd(a.lo, b.lo), _mm_mul_pd(a.hi, b.hi)}; }
+inline Four operator/(Four a, Four b) { return {_mm_div_pd(a.lo, b.lo), _mm_div_pd(a.hi, b.hi)}; }
+inline Four operator|(Four a, Four b) { return {_mm_or_pd(a.lo, b.lo), _mm_or_pd(a.hi, b.hi)}; }
+inline Four all(double x) { return {_mm_set1_pd(x), _mm_set1_pd(x)}; }
+inline Four sqrt(Four a) { return {_mm_sqrt_pd(a.lo), _mm_sqrt_pd(a.hi)}; }
+inline Four abs(Four a) {
+  const __m128d magnitude = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
+  return {_mm_and_pd(a.lo, magnitude), _mm_and_pd(a.hi, magnitude)};
+}
+inline Four greater(Four a, Four b) { return {_mm_cmpgt_pd(a.lo, b.lo), _mm_cmpgt_pd(a.hi, b.hi)}; }
+inline Four greater_equal(Four a, Four b) { return {_mm_cmpge_pd(a.lo, b.lo), _mm_cmpge_pd(a.hi, b.hi)}; }
+inline bool any(Four mask) { return _mm_movemask_pd(_mm_or_pd(mask.lo, mask.hi)) != 0; }
+inline Four select(Four mask, Four a, Four b) {
+  return {_mm_or_pd(_mm_and_pd(mask.lo, a.lo), _mm_andnot_pd(mask.lo, b.lo)),
+          _mm_or_pd(_mm_and_pd(mask.hi, a.hi), _mm_andnot_pd(mask.hi, b.hi))};
+}
+inline double lane(Four a, int l) {
+  double x[4];
+  _mm_storeu_pd(x, a.lo);
+  _mm_storeu_pd(x + 2, a.hi);
+  return x[l];
+}
+// Σₖ a[k]·b[k] over the pairs (2s, 2s+1) … of [2·First, 2·(First + Pairs)): even and odd entries
+// apart, each summed by halves — Eigen's packet reduction.
+template <int First, int Pairs>
+void pair_sums(const Four* a, const Four* b, Four& even, Four& odd) {
+  if constexpr (Pairs == 1) {
+    even = a[2 * First] * b[2 * First];
+    odd = a[2 * First + 1] * b[2 * First + 1];
+  } else {
+    Four even1, odd1, even2, odd2;
+    pair_sums<First, Pairs / 2>(a, b, even1, odd1);
+    pair_sums<First + Pairs / 2, Pairs - Pairs / 2>(a, b, even2, odd2);
+    even = even1 + even2;
+    odd = odd1 + odd2;
+  }
+}
+template <int N>
+Four column_dot(const Four* a, const Four* b) {
+  Four even, odd;
+  pair_sums<0, N / 2>(a, b, even, odd);
+  Four sum = even + odd;
+  if constexpr (N % 2 == 1) sum = sum + a[N - 1] * b[N - 1];
+  return sum;
+}
+#endif
+}  // namespace lanes
+
+template <int N>
+void one_sided_jacobi_svd_x4(Eigen::Matrix<Real, N, N>* const (&B)[4], Eigen::Matrix<Real, N, N>* const (&V)[4],
+                             Eigen::Matrix<Real, N, 1>* const (&sigma)[4]) {
+#if defined(__SSE2__)
+  if constexpr (std::is_same_v<Real, double> && N >= 2) {
+    using lanes::Four;
+    Four b[N][N], v[N][N];  // [column][row], one block per lane
+    for (int p = 0; p < N; ++p)
+      for (int i = 0; i < N; ++i) {
+        b[p][i] = {_mm_set_pd((*B[1])(i, p), (*B[0])(i, p)), _mm_set_pd((*B[3])(i, p), (*B[2])(i, p))};
+        v[p][i] = lanes::all(i == p ? 1.0 : 0.0);
+      }
+    const Four one = lanes::all(1.0), minus_one = lanes::all(-1.0), two = lanes::all(2.0), zero = lanes::all(0.0);
+    const Four tolerance = lanes::all(kJacobiOrthogonality);
+    for (int sweep = 0; sweep < 40; ++sweep) {
+      Four rotated = zero;
+      for (int p = 0; p < N - 1; ++p)
+        for (int q = p + 1; q < N; ++q) {
+          const Four alpha = lanes::column_dot<N>(b[p], b[p]), beta = lanes::column_dot<N>(b[q], b[q]);
+          const Four gamma = lanes::column_dot<N>(b[p], b[q]);
+          const Four rotate = lanes::greater(lanes::abs(gamma), tolerance * lanes::sqrt(alpha * beta));
+          if (!lanes::any(rotate)) continue;
+          rotated = rotated | rotate;
+          // The lanes that do not rotate may divide by γ = 0 here; their results are not used.
+          const Four zeta = (beta - alpha) / (two * gamma);
+          const Four t = lanes::select(lanes::greater_equal(zeta, zero), one, minus_one) /
+                         (lanes::abs(zeta) + lanes::sqrt(one + zeta * zeta));
+          const Four c = one / lanes::sqrt(one + t * t), s = c * t;
+          for (int i = 0; i < N; ++i) {
+            const Four bp = b[p][i], bq = b[q][i];
+            b[p][i] = lanes::select(rotate, c * bp - s * bq, bp);
+            b[q][i] = lanes::select(rotate, s * bp + c * bq, bq);
+            const Four vp = v[p][i], vq = v[q][i];
+            v[p][i] = lanes::select(rotate, c * vp - s * vq, vp);
+            v[q][i] = lanes::select(rotate, s * vp + c * vq, vq);
+          }
+        }
+      if (!lanes::any(rotated)) break;
+    }
+    for (int p = 0; p < N; ++p) {
+      const Four norm = lanes::sqrt(lanes::column_dot<N>(b[p], b[p]));
+      for (int l = 0; l < 4; ++l) {
+        (*sigma[l])[p] = lanes::lane(norm, l);
+        for (int i = 0; i < N; ++i) (*B[l])(i, p) = lanes::lane(b[p][i], l), (*V[l])(i, p) = lanes::lane(v[p][i], l);
+      }
+    }
+    return;
+  }
+#endif
+  for (int l = 0; l < 4; ++l) one_sided_jacobi_svd<N>(*B[l], *V[l], *sigma[l]);
 }
 
 TRAILERCERT_SDP_DETAIL_END

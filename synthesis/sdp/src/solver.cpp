@@ -15,6 +15,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <type_traits>
 
 #include "block_kernels.hpp"
@@ -782,7 +783,53 @@ void Solver::residuals() {
 }
 
 // Nesterov–Todd scaling: R with R⁻¹ Y R⁻ᵀ = Rᵀ Z R = Λ, W = R Rᵀ so that W Z W = Y.
+// R = Lᵧ V Λ^{-1/2} (so that W = R Rᵀ), W and Rᵀ rd R of an NT block, from the SVD of Lzᵀ Lᵧ: V
+// and the singular values in b.lambda.
+template <int N, class VM>
+void finish_nt_scaling(PsdBlock& b, const VM& V) {
+  auto R = view<N>(b.R);
+  product<N, false, false>(view<N>(b.Ly), V, R);
+  for (int j = 0; j < b.n; ++j) R.col(j) /= std::sqrt(b.lambda[j]);
+  // W = R Rᵀ, exactly symmetric: the Schur routes read one triangle of it and of W Fᵢ W.
+  r_rt<N>(R, view<N>(b.W));
+  b.rdt.resize(b.n, b.n);
+  rt_x_r<N>(R, view<N>(b.rd), view<N>(b.rdt));  // Rᵀ rd R, for both directions
+}
+
+// NT blocks of one fixed order 2..8 waiting for their SVD, four at a time
+// (one_sided_jacobi_svd_x4); each block's scaling depends on its own iterate only, so the order
+// in which the blocks finish changes nothing.
+template <int N>
+struct NtBatch {
+  Fixed<N> B[4], V[4];
+  Eigen::Matrix<Real, N, 1> sigma[4];
+  PsdBlock* blocks[4] = {};
+  int count = 0;
+
+  void add(PsdBlock& b) {
+    product<N, true, false>(view<N>(b.Lz), view<N>(b.Ly), B[count]);
+    blocks[count++] = &b;
+    if (count == 4) flush();
+  }
+  void flush() {
+    if (count == 0) return;
+    for (int l = count; l < 4; ++l) B[l].setIdentity();  // idle lanes: no rotation, no extra sweep
+    Fixed<N>* const b[4] = {&B[0], &B[1], &B[2], &B[3]};
+    Fixed<N>* const v[4] = {&V[0], &V[1], &V[2], &V[3]};
+    Eigen::Matrix<Real, N, 1>* const s[4] = {&sigma[0], &sigma[1], &sigma[2], &sigma[3]};
+    one_sided_jacobi_svd_x4<N>(b, v, s);
+    for (int l = 0; l < count; ++l) {
+      blocks[l]->lambda = sigma[l];
+      finish_nt_scaling<N>(*blocks[l], V[l]);
+    }
+    count = 0;
+  }
+};
+
 void Solver::scaling() {
+  // The SVDs of the NT blocks of orders 2..8 go four at a time (NtBatch); the last few of an
+  // order are flushed at the end.
+  std::tuple<NtBatch<2>, NtBatch<3>, NtBatch<4>, NtBatch<5>, NtBatch<6>, NtBatch<7>, NtBatch<8>> batches;
   for (auto& b : psd_) {
     // NT in the end game: its directions are formed in the scaled space, HKM's in the original
     // one, whose rounding (about ε‖Z⁻¹‖‖Y‖‖dZ‖) reaches the small eigenvalues of iterates near
@@ -812,57 +859,52 @@ void Solver::scaling() {
     with_size(b.n, [&](auto size) {
       constexpr int N = decltype(size)::value;
       using M = std::conditional_t<N == Eigen::Dynamic, Mat, Fixed<N>>;
-      M B = square<M>(b.n);
-      product<N, true, false>(view<N>(b.Lz), view<N>(b.Ly), B);
-      M V;
-      if constexpr (N == 1) {  // both factors are positive scalars
-        b.lambda[0] = B(0, 0);
-        V(0, 0) = 1.0;
-      } else if constexpr (N != Eigen::Dynamic) {
-        Eigen::Matrix<Real, N, 1> sigma;
-        detail::one_sided_jacobi_svd<N>(B, V, sigma);
-        b.lambda = sigma;
-      } else if (b.n <= 16) {
-        Eigen::JacobiSVD<M> svd(B, Eigen::ComputeFullV);
-        b.lambda = svd.singularValues();
-        V = svd.matrixV();
-      } else if (b.spread_unknown || (b.lambda.size() == b.n && b.lambda.minCoeff() > 1e-4 * b.lambda.maxCoeff())) {
-        // Far from the boundary the eigenvectors of BᵀB = Lᵧᵀ Z Lᵧ are V at a fraction of the
-        // SVD's cost; squaring loses the small λ only when they spread over many decades.  With
-        // no previous Λ (the first NT iteration after HKM) the λ found this way decide.
-        const bool check_spread = b.spread_unknown;
-        b.spread_unknown = false;
-        bool ok = true;
-        if (b.n >= detail::kLapackOrder) {
-          M btb(b.n, b.n);
-          detail::gram(B, true, btb);  // BᵀB by dsyrk
-          Vec squares;
-          ok = detail::symmetric_eigen(btb, squares, V);
-          if (ok) b.lambda = squares.cwiseMax(0.0).cwiseSqrt();
+      if constexpr (N >= 2 && N <= 8) {
+        std::get<NtBatch<N>>(batches).add(b);
+      } else {
+        M B = square<M>(b.n);
+        product<N, true, false>(view<N>(b.Lz), view<N>(b.Ly), B);
+        M V;
+        if constexpr (N == 1) {  // both factors are positive scalars
+          b.lambda[0] = B(0, 0);
+          V(0, 0) = 1.0;
+        } else if (b.n <= 16) {
+          Eigen::JacobiSVD<M> svd(B, Eigen::ComputeFullV);
+          b.lambda = svd.singularValues();
+          V = svd.matrixV();
+        } else if (b.spread_unknown || (b.lambda.size() == b.n && b.lambda.minCoeff() > 1e-4 * b.lambda.maxCoeff())) {
+          // Far from the boundary the eigenvectors of BᵀB = Lᵧᵀ Z Lᵧ are V at a fraction of the
+          // SVD's cost; squaring loses the small λ only when they spread over many decades.  With
+          // no previous Λ (the first NT iteration after HKM) the λ found this way decide.
+          const bool check_spread = b.spread_unknown;
+          b.spread_unknown = false;
+          bool ok = true;
+          if (b.n >= detail::kLapackOrder) {
+            M btb(b.n, b.n);
+            detail::gram(B, true, btb);  // BᵀB by dsyrk
+            Vec squares;
+            ok = detail::symmetric_eigen(btb, squares, V);
+            if (ok) b.lambda = squares.cwiseMax(0.0).cwiseSqrt();
+          } else {
+            Eigen::SelfAdjointEigenSolver<M> es(B.transpose() * B);
+            b.lambda = es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+            V = es.eigenvectors();
+          }
+          if (!ok || !(b.lambda.minCoeff() > (check_spread ? 1e-4 * b.lambda.maxCoeff() : 0.0))) {
+            Eigen::BDCSVD<M> svd(B, Eigen::ComputeFullV);
+            b.lambda = svd.singularValues();
+            V = svd.matrixV();
+          }
         } else {
-          Eigen::SelfAdjointEigenSolver<M> es(B.transpose() * B);
-          b.lambda = es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
-          V = es.eigenvectors();
-        }
-        if (!ok || !(b.lambda.minCoeff() > (check_spread ? 1e-4 * b.lambda.maxCoeff() : 0.0))) {
           Eigen::BDCSVD<M> svd(B, Eigen::ComputeFullV);
           b.lambda = svd.singularValues();
           V = svd.matrixV();
         }
-      } else {
-        Eigen::BDCSVD<M> svd(B, Eigen::ComputeFullV);
-        b.lambda = svd.singularValues();
-        V = svd.matrixV();
+        finish_nt_scaling<N>(b, V);
       }
-      auto R = view<N>(b.R);
-      product<N, false, false>(view<N>(b.Ly), V, R);
-      for (int j = 0; j < b.n; ++j) R.col(j) /= std::sqrt(b.lambda[j]);
-      // W = R Rᵀ, exactly symmetric: the Schur routes read one triangle of it and of W Fᵢ W.
-      r_rt<N>(R, view<N>(b.W));
-      b.rdt.resize(b.n, b.n);
-      rt_x_r<N>(R, view<N>(b.rd), view<N>(b.rdt));  // Rᵀ rd R, for both directions
     });
   }
+  std::apply([](auto&... batch) { (batch.flush(), ...); }, batches);
   lp_.r = (lp_.y.array() / lp_.z.array()).sqrt();
   lp_.lambda = (lp_.y.array() * lp_.z.array()).sqrt();
 }
