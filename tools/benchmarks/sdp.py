@@ -6,7 +6,7 @@ and writes docs/benchmarks/sdp.md.  Regenerate with:
 
 Each solver runs as its own process (as a user would run it; ours is build/tools/trailercert-sdp,
 the solver's own executable, as CSDP's and SDPA's are theirs); the time is the best wall time of
---repeat runs, the peak memory the resident set size reported by /usr/bin/time.  The Google
+--repeat runs from spawn to exit, the peak memory the resident set size that /usr/bin/time reports.  The Google
 Benchmark section comes from build/tests/sdp/bench_sdp (in-process, median of repetitions).
 """
 import argparse
@@ -27,18 +27,27 @@ SHIFT = 0.01  # seconds added to both times of a ratio, so that tiny problems do
 
 
 def timed(cmd, repeat):
-    """Best wall time over `repeat` runs, the peak RSS (KiB) and the output of the last run."""
-    best, peak, out = math.inf, 0, ""
-    for _ in range(repeat):
-        with tempfile.NamedTemporaryFile("r", suffix=".time") as tf:
+    """Best wall time over `repeat` runs, the peak RSS (KiB) and the output of the last run.
+
+    The clock runs from posix_spawn to wait4, so that nothing but the solver's own process is
+    timed (through subprocess and /usr/bin/time the harness added about 3 ms to every run, of
+    both solvers alike).  The peak RSS comes from one more run under /usr/bin/time: a spawned
+    child's ru_maxrss would count this interpreter's memory, which the child shares until exec.
+    """
+    best = math.inf
+    with tempfile.TemporaryDirectory() as tmp:
+        files = (os.path.join(tmp, "stdout"), os.path.join(tmp, "stderr"), os.path.join(tmp, "time"))
+        actions = [(os.POSIX_SPAWN_OPEN, fd, name, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600)
+                   for fd, name in ((1, files[0]), (2, files[1]))]
+        for _ in range(repeat):
             start = time.perf_counter()
-            p = subprocess.run(["/usr/bin/time", "-f", "%M", "-o", tf.name] + cmd, env=ENV,
-                               capture_output=True, text=True, timeout=3600)
-            elapsed = time.perf_counter() - start
-            lines = [l for l in open(tf.name).read().split("\n") if l.strip().isdigit()]
-            peak = max(peak, int(lines[-1]) if lines else 0)
-        best = min(best, elapsed)
-        out = p.stdout + p.stderr
+            pid = os.posix_spawnp(cmd[0], cmd, ENV, file_actions=actions)
+            os.waitpid(pid, 0)
+            best = min(best, time.perf_counter() - start)
+        out = "".join(open(name, errors="replace").read() for name in files[:2])
+        subprocess.run(["/usr/bin/time", "-f", "%M", "-o", files[2]] + cmd, env=ENV, capture_output=True, timeout=3600)
+        lines = [l for l in open(files[2]).read().split("\n") if l.strip().isdigit()]
+        peak = int(lines[-1]) if lines else 0
     return best, peak, out
 
 
@@ -106,7 +115,7 @@ def main():
     ap.add_argument("--build", default="build", help="the CMake build directory")
     ap.add_argument("--shared", default=os.path.join(os.path.dirname(__file__), "..", "..", "..", "shared"))
     ap.add_argument("--out", default=os.path.join(os.path.dirname(__file__), "..", "..", "docs", "benchmarks", "sdp.md"))
-    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--repeat", type=int, default=5)
     args = ap.parse_args()
     exe = os.path.join(args.build, "tools", "trailercert-sdp")
     sdplib = os.path.join(args.shared, "data", "sdplib")
@@ -120,6 +129,7 @@ def main():
     files = [(n, os.path.join(sdplib, n + ".dat-s")) for n in sorted(table)]
     files += [(os.path.splitext(os.path.basename(x))[0], os.path.join(lmi, x))
               for x in sorted(os.listdir(lmi)) if x.endswith(".dat-s")] if os.path.isdir(lmi) else []
+    empty_process, _, _ = timed(["true"], 20)  # the clock's floor: spawning any process costs this
     rows = []
     for name, path in files:
         print(f"  {name} ...", file=sys.stderr, flush=True)
@@ -133,7 +143,8 @@ def main():
     w(f"Generated {datetime.date.today().isoformat()} by `python3 tools/benchmarks/sdp.py --build {args.build}` "
       f"on {platform.machine()}, {os.cpu_count()} cores, {platform.platform()}; every solver single-threaded "
       "(OPENBLAS_NUM_THREADS=1, OMP_NUM_THREADS=1; CSDP 6.2 and SDPA 7.3 from Debian with OpenBLAS from "
-      f"libopenblas0). Time: best wall time of {args.repeat} runs of the whole process. Memory: peak resident "
+      f"libopenblas0). Time: best wall time of {args.repeat} runs of the whole process, from spawn to exit "
+      f"(an empty process, `true`, takes {empty_process * 1e3:.1f} ms by this clock). Memory: peak resident "
       "set size. Full accuracy: all six DIMACS errors ≤ 1e-7 (CSDP's normalization with 1 + max-norm; for "
       "SDPA, which prints no DIMACS errors, its phase pdOPT). Ratios: (ours + 0.01 s)/(peer + 0.01 s). "
       "Statuses are each solver's own words: CSDP calls SDPA's dual its primal, so it names infd1 "
