@@ -3,8 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
-#include <cstring>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <random>
@@ -114,16 +115,27 @@ TEST(SmallDense, SvdMatchesEigenAndKeepsSmallSingularValues) {
   EXPECT_EQ(sigma.norm(), 0.0);
 }
 
-// Four SVDs at once (the NT scaling's batches) are four separate SVDs, bit for bit: the solver's
-// results must not depend on how its blocks were grouped.  Each batch mixes inputs that take
-// different numbers of sweeps (random, graded over 16 decades, rank-deficient, the identity,
-// zero, a NaN entry), and the idle lanes of a short batch hold the identity.
+// Four SVDs at once (the NT scaling's batches) are four separate SVDs, bit for bit (a NaN as any
+// NaN): the solver's results must not depend on how its blocks were grouped.  Each batch mixes
+// inputs that take different numbers of sweeps (random, graded over 16 decades, rank-deficient,
+// the identity, zero, a NaN or an infinite entry, and entries of 1e-160, whose αβ underflows, so
+// that every pair rotates until the 40-sweep cap), and the idle lanes of a short batch hold the
+// identity.
+// Equal bit for bit, a NaN as any NaN.
+bool same_bits(const double* a, const double* b, Eigen::Index size) {
+  for (Eigen::Index k = 0; k < size; ++k) {
+    if (std::isnan(a[k]) && std::isnan(b[k])) continue;
+    if (std::bit_cast<std::uint64_t>(a[k]) != std::bit_cast<std::uint64_t>(b[k])) return false;
+  }
+  return true;
+}
+
 template <int N>
 void check_svd_x4(std::mt19937& rng) {
   SCOPED_TRACE(::testing::Message() << "N = " << N);
   using Vector = Eigen::Matrix<double, N, 1>;
   auto input = [&](int kind) -> Fixed<N> {
-    switch (kind % 7) {
+    switch (kind % 9) {
       case 0: return random_fixed<N>(rng, 0.0);
       case 1: return random_fixed<N>(rng, 1.0);
       case 2: {
@@ -139,6 +151,12 @@ void check_svd_x4(std::mt19937& rng) {
       }
       case 4: return Fixed<N>::Identity();
       case 5: return Fixed<N>::Zero();
+      case 6: return 1e-160 * random_fixed<N>(rng, 0.0);
+      case 7: {
+        Fixed<N> m = random_fixed<N>(rng, 0.0);
+        m(0, N - 1) = -std::numeric_limits<double>::infinity();
+        return m;
+      }
       default: {
         Fixed<N> m = random_fixed<N>(rng, 0.0);
         m(N - 1, 0) = std::numeric_limits<double>::quiet_NaN();
@@ -146,15 +164,12 @@ void check_svd_x4(std::mt19937& rng) {
       }
     }
   };
-  auto same_bits = [](const auto& a, const auto& b) {
-    return std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
-  };
   for (int trial = 0; trial < 200; ++trial) {
     Fixed<N> b[4], v[4], b1[4], v1[4];
     Vector sigma[4], sigma1[4];
     const int used = 1 + trial % 4;
     for (int l = 0; l < 4; ++l) {
-      b[l] = l < used ? input(static_cast<int>(rng() % 7)) : Fixed<N>::Identity();
+      b[l] = l < used ? input(static_cast<int>(rng() % 9)) : Fixed<N>::Identity();
       b1[l] = b[l];
       one_sided_jacobi_svd<N>(b1[l], v1[l], sigma1[l]);
     }
@@ -164,9 +179,9 @@ void check_svd_x4(std::mt19937& rng) {
     one_sided_jacobi_svd_x4<N>(bp, vp, sp);
     for (int l = 0; l < 4; ++l) {
       SCOPED_TRACE(::testing::Message() << "trial " << trial << ", lane " << l);
-      ASSERT_TRUE(same_bits(b[l], b1[l]));
-      ASSERT_TRUE(same_bits(v[l], v1[l]));
-      ASSERT_TRUE(same_bits(sigma[l], sigma1[l]));
+      ASSERT_TRUE(same_bits(b[l].data(), b1[l].data(), N * N));
+      ASSERT_TRUE(same_bits(v[l].data(), v1[l].data(), N * N));
+      ASSERT_TRUE(same_bits(sigma[l].data(), sigma1[l].data(), N));
     }
   }
 }

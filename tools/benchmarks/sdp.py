@@ -16,6 +16,8 @@ import math
 import os
 import platform
 import re
+import select
+import signal
 import subprocess
 import sys
 import tempfile
@@ -24,15 +26,19 @@ import time
 ENV = dict(os.environ, OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", GOTO_NUM_THREADS="1")
 FULL = 1e-7  # all six DIMACS errors at or below this: full accuracy
 SHIFT = 0.01  # seconds added to both times of a ratio, so that tiny problems do not dominate
+TIMEOUT = 3600  # seconds per run
 
 
 def timed(cmd, repeat):
     """Best wall time over `repeat` runs, the peak RSS (KiB) and the output of the last run.
 
-    The clock runs from posix_spawn to wait4, so that nothing but the solver's own process is
-    timed (through subprocess and /usr/bin/time the harness added about 3 ms to every run, of
-    both solvers alike).  The peak RSS comes from one more run under /usr/bin/time: a spawned
-    child's ru_maxrss would count this interpreter's memory, which the child shares until exec.
+    The clock runs from posix_spawn to the child's exit, so that nothing but the solver's own
+    process is timed (through subprocess and /usr/bin/time the harness added about 3 ms to every
+    run, of both solvers alike).  The exit is awaited on a pidfd, which wakes at once, with the
+    old timeout.  The peak RSS comes from one more run under /usr/bin/time: a spawned child's
+    ru_maxrss would count this interpreter's memory, which the child shares until exec.  A
+    solver that cannot be started, or that hangs, gets an infinite time and no output (its row
+    then says it failed).
     """
     best = math.inf
     with tempfile.TemporaryDirectory() as tmp:
@@ -41,12 +47,29 @@ def timed(cmd, repeat):
                    for fd, name in ((1, files[0]), (2, files[1]))]
         for _ in range(repeat):
             start = time.perf_counter()
-            pid = os.posix_spawnp(cmd[0], cmd, ENV, file_actions=actions)
+            try:
+                pid = os.posix_spawnp(cmd[0], cmd, ENV, file_actions=actions)
+            except OSError:
+                return math.inf, 0, ""
+            pidfd = os.pidfd_open(pid)
+            try:
+                exited = select.select([pidfd], [], [], TIMEOUT)[0]
+            finally:
+                os.close(pidfd)
+            if not exited:
+                os.kill(pid, signal.SIGKILL)
+                os.waitpid(pid, 0)
+                return math.inf, 0, ""
             os.waitpid(pid, 0)
             best = min(best, time.perf_counter() - start)
-        out = "".join(open(name, errors="replace").read() for name in files[:2])
-        subprocess.run(["/usr/bin/time", "-f", "%M", "-o", files[2]] + cmd, env=ENV, capture_output=True, timeout=3600)
-        lines = [l for l in open(files[2]).read().split("\n") if l.strip().isdigit()]
+        out = ""
+        for name in files[:2]:
+            with open(name, errors="replace") as f:
+                out += f.read()
+        subprocess.run(["/usr/bin/time", "-f", "%M", "-o", files[2]] + cmd, env=ENV, capture_output=True,
+                       timeout=TIMEOUT)
+        with open(files[2]) as f:
+            lines = [l for l in f.read().split("\n") if l.strip().isdigit()]
         peak = int(lines[-1]) if lines else 0
     return best, peak, out
 

@@ -92,6 +92,11 @@ void product(const AM& A, const BM& B, OM&& out) {
 
 // Debug builds (the sanitizer run) instantiate sizes 1 and 2 only — their special cases — so
 // that the unoptimized, instrumented object stays small; Release instantiates all eight.
+#ifdef NDEBUG
+inline constexpr int kLargestFixedOrder = 8;
+#else
+inline constexpr int kLargestFixedOrder = 2;
+#endif
 template <class F>
 decltype(auto) with_size(Eigen::Index n, F&& f) {
   switch (n) {

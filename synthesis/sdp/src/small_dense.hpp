@@ -10,8 +10,17 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <type_traits>
-#if defined(__SSE2__)
+// The four-lane SVD below reproduces the single one bit for bit only where the single one's
+// arithmetic is what the lanes do: SSE2 double arithmetic with no wider vectors (AVX changes the
+// order of Eigen's column sums) and no contraction into FMAs (which the lanes' intrinsics would
+// not get).  That is the x86-64 baseline this project builds for; anywhere else the four SVDs are
+// four separate calls.
+#if defined(__SSE2__) && defined(__SSE2_MATH__) && !defined(__AVX__) && !defined(__FMA__) && \
+    defined(__FLT_EVAL_METHOD__) && __FLT_EVAL_METHOD__ == 0
+#define TRAILERCERT_SDP_SVD_LANES 1
 #include <emmintrin.h>
+#else
+#define TRAILERCERT_SDP_SVD_LANES 0
 #endif
 
 TRAILERCERT_SDP_DETAIL_BEGIN
@@ -122,9 +131,12 @@ void one_sided_jacobi_svd(Eigen::Matrix<Real, N, N>& B, Eigen::Matrix<Real, N, N
 // entries, the pairs summed by halves, an odd last entry added at the end) — and a lane whose
 // pair is already orthogonal keeps its columns by a select, not by a rotation by 1 and 0.
 // The lockstep runs until every lane has had a sweep without a rotation (a lane that has
-// converged stays unchanged).  Elsewhere — long double, no SSE2 — four separate calls.
+// converged stays unchanged).  Elsewhere — long double, builds other than the SSE2 baseline
+// (TRAILERCERT_SDP_SVD_LANES above) — four separate calls.  (A NaN's sign may differ: the
+// compilers order the operands of commutative operations as they like; the solver never
+// scales a block whose factors hold a NaN, small_cholesky rejects them first.)
 namespace lanes {
-#if defined(__SSE2__)
+#if TRAILERCERT_SDP_SVD_LANES
 // Four doubles: lanes 0–1 in lo, 2–3 in hi.  A mask has all bits set in the lanes where it holds.
 struct Four {
   __m128d lo, hi;
@@ -182,7 +194,7 @@ Four column_dot(const Four* a, const Four* b) {
 template <int N>
 void one_sided_jacobi_svd_x4(Eigen::Matrix<Real, N, N>* const (&B)[4], Eigen::Matrix<Real, N, N>* const (&V)[4],
                              Eigen::Matrix<Real, N, 1>* const (&sigma)[4]) {
-#if defined(__SSE2__)
+#if TRAILERCERT_SDP_SVD_LANES
   if constexpr (std::is_same_v<Real, double> && N >= 2) {
     using lanes::Four;
     Four b[N][N], v[N][N];  // [column][row], one block per lane

@@ -17,6 +17,7 @@
 #include <string>
 #include <tuple>
 #include <type_traits>
+#include <utility>
 
 #include "block_kernels.hpp"
 #include "block_terms.hpp"
@@ -826,10 +827,19 @@ struct NtBatch {
   }
 };
 
+// One NtBatch for each fixed order from 2 to kLargestFixedOrder (with_size's fixed sizes).
+template <class Orders>
+struct NtBatchesOf;
+template <int... I>
+struct NtBatchesOf<std::integer_sequence<int, I...>> {
+  using type = std::tuple<NtBatch<I + 2>...>;
+};
+using NtBatches = NtBatchesOf<std::make_integer_sequence<int, kLargestFixedOrder - 1>>::type;
+
 void Solver::scaling() {
   // The SVDs of the NT blocks of orders 2..8 go four at a time (NtBatch); the last few of an
   // order are flushed at the end.
-  std::tuple<NtBatch<2>, NtBatch<3>, NtBatch<4>, NtBatch<5>, NtBatch<6>, NtBatch<7>, NtBatch<8>> batches;
+  NtBatches batches;
   for (auto& b : psd_) {
     // NT in the end game: its directions are formed in the scaled space, HKM's in the original
     // one, whose rounding (about ε‖Z⁻¹‖‖Y‖‖dZ‖) reaches the small eigenvalues of iterates near
@@ -859,7 +869,7 @@ void Solver::scaling() {
     with_size(b.n, [&](auto size) {
       constexpr int N = decltype(size)::value;
       using M = std::conditional_t<N == Eigen::Dynamic, Mat, Fixed<N>>;
-      if constexpr (N >= 2 && N <= 8) {
+      if constexpr (N >= 2 && N <= kLargestFixedOrder) {
         std::get<NtBatch<N>>(batches).add(b);
       } else {
         M B = square<M>(b.n);
