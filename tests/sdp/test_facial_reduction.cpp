@@ -26,7 +26,6 @@ using testing::inner_products;
 using testing::min_eigenvalue;
 using testing::worst_of;
 
-
 MatrixXd random_symmetric(std::mt19937& rng, int n) {
   std::normal_distribution<double> normal;
   MatrixXd F(n, n);

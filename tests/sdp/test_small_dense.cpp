@@ -21,6 +21,15 @@ using Fixed = Eigen::Matrix<double, N, N>;
 // decompositions and products made this the slowest file of the sanitizer build (72 s).
 using Dynamic = Eigen::MatrixXd;
 
+// f.template operator()<N>() for N = First..Last, in that order.
+template <int First, int Last, class F>
+void for_orders(F&& f) {
+  if constexpr (First <= Last) {
+    f.template operator()<First>();
+    for_orders<First + 1, Last>(f);
+  }
+}
+
 template <int N>
 Fixed<N> random_fixed(std::mt19937& rng, double spread) {
   std::normal_distribution<double> normal;
@@ -57,12 +66,7 @@ void check_size(std::mt19937& rng) {
 
 TEST(SmallDense, MatchEigenForEverySizeTheSolverUses) {
   std::mt19937 rng(11);
-  check_size<3>(rng);
-  check_size<4>(rng);
-  check_size<5>(rng);
-  check_size<6>(rng);
-  check_size<7>(rng);
-  check_size<8>(rng);
+  for_orders<3, 8>([&]<int N>() { check_size<N>(rng); });
 }
 
 // The SVD's contract: B V = U Σ with V orthogonal and the columns of U Σ orthogonal, the singular
@@ -101,13 +105,7 @@ void check_svd(std::mt19937& rng) {
 
 TEST(SmallDense, SvdMatchesEigenAndKeepsSmallSingularValues) {
   std::mt19937 rng(12);
-  check_svd<2>(rng);
-  check_svd<3>(rng);
-  check_svd<4>(rng);
-  check_svd<5>(rng);
-  check_svd<6>(rng);
-  check_svd<7>(rng);
-  check_svd<8>(rng);
+  for_orders<2, 8>([&]<int N>() { check_svd<N>(rng); });
   Fixed<3> zero = Fixed<3>::Zero(), v;  // a zero matrix: no rotation, V = I, Σ = 0
   Eigen::Matrix<double, 3, 1> sigma;
   one_sided_jacobi_svd<3>(zero, v, sigma);
@@ -188,13 +186,7 @@ void check_svd_x4(std::mt19937& rng) {
 
 TEST(SmallDense, FourSvdsAtOnceAreBitForBitFourSeparateOnes) {
   std::mt19937 rng(29);
-  check_svd_x4<2>(rng);
-  check_svd_x4<3>(rng);
-  check_svd_x4<4>(rng);
-  check_svd_x4<5>(rng);
-  check_svd_x4<6>(rng);
-  check_svd_x4<7>(rng);
-  check_svd_x4<8>(rng);
+  for_orders<2, 8>([&]<int N>() { check_svd_x4<N>(rng); });
 }
 
 TEST(SmallDense, CholeskyReadsTheLowerTriangleOnly) {

@@ -91,12 +91,14 @@ Real jacobi_min_eigenvalue(Eigen::Matrix<Real, N, N> A) {
 // 1.25e-16; tdt-backward-box-1024 in extended precision 1.28 → 0.79 s), while 1.25e-16 is still
 // below double's own rounding level.
 inline constexpr Real kJacobiOrthogonality = std::is_same_v<Real, double> ? Real(1e-15) : Real(1.25e-16);
+// The sweeps of one_sided_jacobi_svd (and of its four-lane form) stop after this many.
+inline constexpr int kJacobiSweeps = 40;
 
 template <int N>
 void one_sided_jacobi_svd(Eigen::Matrix<Real, N, N>& B, Eigen::Matrix<Real, N, N>& V,
                           Eigen::Matrix<Real, N, 1>& sigma) {
   V.setIdentity();
-  for (int sweep = 0; sweep < 40; ++sweep) {
+  for (int sweep = 0; sweep < kJacobiSweeps; ++sweep) {
     bool rotated = false;
     for (int p = 0; p < N - 1; ++p)
       for (int q = p + 1; q < N; ++q) {
@@ -205,7 +207,7 @@ void one_sided_jacobi_svd_x4(Eigen::Matrix<Real, N, N>* const (&B)[4], Eigen::Ma
       }
     const Four one = lanes::all(1.0), minus_one = lanes::all(-1.0), two = lanes::all(2.0), zero = lanes::all(0.0);
     const Four tolerance = lanes::all(kJacobiOrthogonality);
-    for (int sweep = 0; sweep < 40; ++sweep) {
+    for (int sweep = 0; sweep < kJacobiSweeps; ++sweep) {
       Four rotated = zero;
       for (int p = 0; p < N - 1; ++p)
         for (int q = p + 1; q < N; ++q) {

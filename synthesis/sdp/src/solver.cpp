@@ -783,7 +783,6 @@ void Solver::residuals() {
   }
 }
 
-// Nesterov–Todd scaling: R with R⁻¹ Y R⁻ᵀ = Rᵀ Z R = Λ, W = R Rᵀ so that W Z W = Y.
 // R = Lᵧ V Λ^{-1/2} (so that W = R Rᵀ), W and Rᵀ rd R of an NT block, from the SVD of Lzᵀ Lᵧ: V
 // and the singular values in b.lambda.
 template <int N, class VM>
@@ -836,6 +835,7 @@ struct NtBatchesOf<std::integer_sequence<int, I...>> {
 };
 using NtBatches = NtBatchesOf<std::make_integer_sequence<int, kLargestFixedOrder - 1>>::type;
 
+// Nesterov–Todd scaling: R with R⁻¹ Y R⁻ᵀ = Rᵀ Z R = Λ, W = R Rᵀ so that W Z W = Y.
 void Solver::scaling() {
   // The SVDs of the NT blocks of orders 2..8 go four at a time (NtBatch); the last few of an
   // order are flushed at the end.
