@@ -115,6 +115,21 @@ if(TRAILERCERT_STATIC_SDP_TOOL AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT 
                           Threads::Threads ${CMAKE_DL_LIBS})
     target_link_options(trailercert-sdp PRIVATE -static-libstdc++ -static-libgcc LINKER:--as-needed)
     message(STATUS "trailercert-sdp: SuiteSparse, libgomp and libstdc++ linked statically")
+    # A position-dependent executable: no relocation of its own image at start-up and fewer
+    # copied pages, 0.25–0.35 ms off every run on the benchmark machine (truss1: 2.80 → 2.50 ms
+    # whole process, hinf1 5.95 → 5.60).  What it gives up is ASLR for the executable's own
+    # image (libc and the heap stay randomized), for a solver that reads one file and writes
+    # its result.  The code is the same (compiled position-independent either way).
+    option(TRAILERCERT_SDP_TOOL_NO_PIE "Link trailercert-sdp as a position-dependent executable (faster start-up)" ON)
+    if(TRAILERCERT_SDP_TOOL_NO_PIE)
+      include(CheckLinkerFlag)
+      check_linker_flag(CXX "-no-pie" TRAILERCERT_HAS_NO_PIE)
+      if(TRAILERCERT_HAS_NO_PIE)
+        target_link_options(trailercert-sdp PRIVATE -no-pie)
+        set_property(GLOBAL PROPERTY TRAILERCERT_SDP_TOOL_NO_PIE ON)  # tests/cli checks the result
+        message(STATUS "trailercert-sdp: position-dependent executable")
+      endif()
+    endif()
     # Code layout: the functions a solve runs, placed together (trailercert-sdp/order_sections.py
     # says why and how hot-sections.txt is made): a small problem's run then holds about 1 MiB of
     # code resident instead of 2.  Each function in a section of its own, ordered by gold.  The

@@ -30,6 +30,13 @@ if(sdp_tool_static)
     COMMAND sh -c "[ -x \"$1\" ] || exit 1; ldd \"$1\" | grep -E 'cholmod|amd|suitesparse|libstdc|libgomp' && exit 1; exit 0" sh $<TARGET_FILE:trailercert-sdp>)
   set_tests_properties(SdpExecutable.LoadsNoSharedSuiteSparseOrCxxRuntime PROPERTIES LABELS "cli")
 endif()
+# Linked position-dependent (TRAILERCERT_SDP_TOOL_NO_PIE): an ELF executable, not a shared object.
+get_property(sdp_tool_no_pie GLOBAL PROPERTY TRAILERCERT_SDP_TOOL_NO_PIE)
+if(sdp_tool_no_pie AND CMAKE_READELF)
+  add_test(NAME SdpExecutable.IsPositionDependent
+    COMMAND sh -c "\"$1\" -h \"$2\" | grep -Eq 'Type: +EXEC'" sh ${CMAKE_READELF} $<TARGET_FILE:trailercert-sdp>)
+  set_tests_properties(SdpExecutable.IsPositionDependent PROPERTIES LABELS "fast;cli")
+endif()
 # Its code laid out by tools/trailercert-sdp/hot-sections.txt (TRAILERCERT_ORDER_SDP_TOOL): the
 # listed functions together and in the listed order in the binary.
 get_property(sdp_tool_hot_sections GLOBAL PROPERTY TRAILERCERT_SDP_TOOL_HOT_SECTIONS)

@@ -813,11 +813,17 @@ struct NtBatch {
   }
   void flush() {
     if (count == 0) return;
-    for (int l = count; l < 4; ++l) B[l].setIdentity();  // idle lanes: no rotation, no extra sweep
-    Fixed<N>* const b[4] = {&B[0], &B[1], &B[2], &B[3]};
-    Fixed<N>* const v[4] = {&V[0], &V[1], &V[2], &V[3]};
-    Eigen::Matrix<Real, N, 1>* const s[4] = {&sigma[0], &sigma[1], &sigma[2], &sigma[3]};
-    one_sided_jacobi_svd_x4<N>(b, v, s);
+    if (count == 1) {
+      // A block alone: the four lanes take about twice one SVD's time (hinf1's 6×6 block: 5.1
+      // against 3.0 µs); from two blocks on they take less than the separate calls.
+      one_sided_jacobi_svd<N>(B[0], V[0], sigma[0]);
+    } else {
+      for (int l = count; l < 4; ++l) B[l].setIdentity();  // idle lanes: no rotation, no extra sweep
+      Fixed<N>* const b[4] = {&B[0], &B[1], &B[2], &B[3]};
+      Fixed<N>* const v[4] = {&V[0], &V[1], &V[2], &V[3]};
+      Eigen::Matrix<Real, N, 1>* const s[4] = {&sigma[0], &sigma[1], &sigma[2], &sigma[3]};
+      one_sided_jacobi_svd_x4<N>(b, v, s);
+    }
     for (int l = 0; l < count; ++l) {
       blocks[l]->lambda = sigma[l];
       finish_nt_scaling<N>(*blocks[l], V[l]);
