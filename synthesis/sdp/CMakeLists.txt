@@ -25,3 +25,15 @@ target_compile_options(trailercert_sdp_extended_flags INTERFACE -Wno-double-prom
 target_link_libraries(trailercert_sdp_extended PRIVATE $<BUILD_INTERFACE:trailercert_sdp_extended_flags>)
 set_target_properties(trailercert_sdp_extended PROPERTIES POSITION_INDEPENDENT_CODE ${CMAKE_POSITION_INDEPENDENT_CODE})
 target_sources(trailercert_sdp PRIVATE $<TARGET_OBJECTS:trailercert_sdp_extended>)
+
+# Every function of the solver starts on a 64-byte boundary, so that its loops keep their
+# alignment whatever code comes before them: with the default 16 bytes, growing an unrelated
+# function of trailercert-sdp by a few hundred bytes (its hot code is laid out in one run,
+# tools/CMakeLists.txt) made control3 4 % slower (56.6 → 58.9 ms, median of 300), and this
+# flag took it back (56.8 ms); about 40 KiB more code.  Speed only: the instructions are the same.
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-falign-functions=64 TRAILERCERT_HAS_ALIGN_FUNCTIONS)
+if(TRAILERCERT_HAS_ALIGN_FUNCTIONS)
+  target_compile_options(trailercert_sdp PRIVATE -falign-functions=64)
+  target_compile_options(trailercert_sdp_extended PRIVATE -falign-functions=64)
+endif()

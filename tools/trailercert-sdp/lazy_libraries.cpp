@@ -39,7 +39,9 @@ using P = void*;
 // The function `symbol` of the library `soname`, loading the library on first use.
 void* resolve(const char* soname, const char* symbol) {
   // dlopen counts references: a second call for the same soname returns the same handle.
-  void* library = dlopen(soname, RTLD_NOW | RTLD_LOCAL);
+  // RTLD_LAZY, as an ordinary link binds: OpenBLAS's own calls are bound when first made, not
+  // all at its loading (0.3–0.4 ms less to open it on the benchmark machine, median of 40).
+  void* library = dlopen(soname, RTLD_LAZY | RTLD_LOCAL);
   void* function = library ? dlsym(library, symbol) : nullptr;
   if (!function) {
     const char* why = dlerror();

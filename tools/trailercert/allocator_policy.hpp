@@ -2,13 +2,26 @@
 // is set by each main(), never by a library.
 #pragma once
 
-#include <cstdlib>  // defines __GLIBC__ on glibc; std::getenv
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>  // defines __GLIBC__ on glibc; std::getenv, std::malloc
 
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 namespace trailercert::cli {
+
+namespace detail {
+// A user's own malloc settings, which the policies below leave alone.
+inline bool user_tunes_malloc() {
+  return std::getenv("GLIBC_TUNABLES") || std::getenv("MALLOC_MMAP_THRESHOLD_") || std::getenv("MALLOC_TRIM_THRESHOLD_");
+}
+}  // namespace detail
 
 // Keeps blocks of up to 32 MiB on the heap and does not return the heap's top to the system
 // until 64 MiB of it are free.  The SDP solver allocates and frees its n×n temporaries (LAPACK
@@ -20,12 +33,41 @@ namespace trailercert::cli {
 // own setting (GLIBC_TUNABLES, MALLOC_MMAP_THRESHOLD_, MALLOC_TRIM_THRESHOLD_) is left alone.
 inline void keep_freed_memory() {
 #if defined(__GLIBC__) && defined(M_MMAP_THRESHOLD) && defined(M_TRIM_THRESHOLD)
-  if (std::getenv("GLIBC_TUNABLES") || std::getenv("MALLOC_MMAP_THRESHOLD_") || std::getenv("MALLOC_TRIM_THRESHOLD_"))
-    return;
+  if (detail::user_tunes_malloc()) return;
   // 32 MiB: the largest threshold mallopt(3) documents for 64-bit systems (a failed call, as
   // on a 32-bit one, leaves glibc's default: only speed depends on it).
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 64 << 20);
+#endif
+}
+
+// Backs the next `expected_bytes` of the heap with transparent huge pages where the kernel
+// offers them on request (THP "madvise" or "always"), from 2 MiB on.  Why: the first touch of
+// each 4 KiB page is a page fault, and a solve touches its working memory for the first time
+// within the solve; on the 2-core benchmark machine (a virtual machine) a fault costs about
+// 8 µs, so that tdt-backward-box-1024's 18 MiB took some 4 000 faults, a quarter of its
+// whole-process time.  A 2 MiB page is one fault.  How: under keep_freed_memory's policy (blocks
+// below 32 MiB come from the heap and stay there), one allocation of that size grows the heap's
+// top, madvise(MADV_HUGEPAGE) marks its aligned 2 MiB pages, and freeing it leaves them at the
+// top for what is allocated next.  Nothing is touched here; what the program then uses is
+// faulted in 2 MiB at a time, so peak RSS rises by about 2 MiB at most.  Not below 2 MiB, where
+// it would only round a small run's memory up; at most 28 MiB per call (the rest in 4 KiB pages);
+// not under a user's own malloc settings.
+inline void back_heap_with_huge_pages(std::size_t expected_bytes) {
+#if defined(__GLIBC__) && defined(__linux__) && defined(MADV_HUGEPAGE) && defined(M_MMAP_THRESHOLD)
+  constexpr std::size_t kHugePage = std::size_t{2} << 20;
+  if (expected_bytes < kHugePage || detail::user_tunes_malloc()) return;
+  const std::size_t bytes = std::min<std::size_t>(expected_bytes, std::size_t{28} << 20) + kHugePage;
+  void* top = std::malloc(bytes);  // below the mmap threshold: from the heap, untouched but its header
+  if (!top) return;
+  const auto begin = reinterpret_cast<std::uintptr_t>(top);
+  const std::uintptr_t first = (begin + kHugePage - 1) / kHugePage * kHugePage;
+  const std::uintptr_t last = (begin + bytes) / kHugePage * kHugePage;
+  // A failure (no THP in this kernel) leaves ordinary pages: only speed depends on it.
+  if (last > first) madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
+  std::free(top);  // back to the heap's top, which the trim threshold keeps
+#else
+  static_cast<void>(expected_bytes);
 #endif
 }
 

@@ -2,9 +2,12 @@
 // interior-point solver on an SDPA sparse file.  Uses nothing of the other modules, not even
 // InputError, so that trailercert-sdp links the solver alone.
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <memory>
+#include <system_error>
 
+#include "allocator_policy.hpp"
 #include "cli.hpp"
 #include "sdp_cli.hpp"
 #include "trailercert/sdp.hpp"
@@ -25,6 +28,18 @@ struct SdpSolveOptions {
   bool no_facial_reduction = false;
   bool verbose = false;
 };
+
+// The memory a solve of `problem` is expected to touch (for back_heap_with_huge_pages): the
+// Schur complement (m² doubles, twice where Eigen factors a copy), some 32 n×n matrices per PSD
+// block, a few per LP entry, and the terms' copies of the entries.  An estimate: only speed
+// depends on it.
+std::size_t expected_solve_bytes(const sdp::Problem& problem) {
+  const double m = problem.num_variables;
+  double blocks = 0;
+  for (const sdp::Block& b : problem.blocks)
+    blocks += b.kind == sdp::BlockKind::psd ? double(b.dim) * double(b.dim) : 4.0 * double(b.dim);
+  return static_cast<std::size_t>(8 * (2 * m * m + 32 * blocks) + 64 * double(problem.entries.size()));
+}
 
 // 0 solved; 1 infeasible (a negative answer, with a certificate); 3 anything else.
 int exit_code_for(sdp::Status s) {
@@ -66,12 +81,18 @@ int run_sdp_solve(const SdpSolveOptions& o) {
     return kBadInput;
   }
   sdp::Problem problem;
+  // The parse holds the text and the entries: about four times the file (error: no hint; the
+  // reader reports it).
+  std::error_code size_error;
+  const auto file_bytes = std::filesystem::file_size(o.file, size_error);
+  if (!size_error) back_heap_with_huge_pages(4 * static_cast<std::size_t>(file_bytes));
   try {
     problem = sdp::read_sdpa(o.file);
   } catch (const sdp::FormatError& e) {
     std::cerr << "error: " << e.what() << '\n';
     return kBadInput;
   }
+  back_heap_with_huge_pages(expected_solve_bytes(problem));
   const sdp::Result r = sdp::solve(problem, settings, o.verbose ? &std::cerr : nullptr);
   const sdp::Info& info = r.info;
   if (o.json) {

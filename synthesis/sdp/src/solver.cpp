@@ -518,8 +518,19 @@ void Solver::setup() {
 
   // Each block's routes and svec form (BlockTerms::plan), and the Schur complement's pattern
   // where the sparse factorization may be chosen (below 200 variables it is dense in any case).
-  const bool may_be_sparse = settings_.linear_solver == LinearSolver::sparse ||
-                             (settings_.linear_solver == LinearSolver::automatic && m_ >= kSparseSchurVariables);
+  const Real full_pairs = 0.5 * Real(m_) * Real(m_ + 1);
+  const Real dense_enough = settings_.sparse_density_threshold * full_pairs;
+  bool may_be_sparse = settings_.linear_solver == LinearSolver::sparse ||
+                       (settings_.linear_solver == LinearSolver::automatic && m_ >= kSparseSchurVariables);
+  // The pairs of one block's terms are distinct entries of the pattern (one term per block and
+  // variable), so a block with enough of them decides for the dense M before the pattern is
+  // listed: theta2's one block would list and sort 124 000 pairs (2 MiB, some 500 first-touched
+  // pages) to learn what its term count already says.  The same decision as from the pattern.
+  if (may_be_sparse && settings_.linear_solver == LinearSolver::automatic)
+    for (const auto& terms : by_var) {
+      const auto variables = std::count_if(terms.begin(), terms.end(), [&](const Term& t) { return t.var < m_; });
+      if (0.5 * Real(variables) * Real(variables + 1) >= dense_enough) may_be_sparse = false;
+    }
   std::vector<std::pair<int, int>> pattern;
   for (std::size_t k = 0; k < psd_.size(); ++k) {
     PsdBlock& b = psd_[k];
@@ -544,12 +555,11 @@ void Solver::setup() {
   pattern.erase(std::unique(pattern.begin(), pattern.end()), pattern.end());
 
   // Dense or sparse Schur complement.
-  const Real full_pairs = 0.5 * Real(m_) * Real(m_ + 1);
   bool sparse = false;
   if (settings_.linear_solver == LinearSolver::sparse)
     sparse = true;
   else if (settings_.linear_solver == LinearSolver::automatic)
-    sparse = m_ >= kSparseSchurVariables && Real(pattern.size()) < settings_.sparse_density_threshold * full_pairs;
+    sparse = may_be_sparse && Real(pattern.size()) < dense_enough;
   schur_ = std::make_unique<detail::SchurSystem>(m_, sparse, pattern);
   sparse_schur_ = schur_->sparse();
   // Where each pair of a block's terms (a, c ≥ a) adds its Schur entry (Term::positions): an
