@@ -67,3 +67,6 @@ if(sdp_tool_lazy)
                              TRAILERCERT_LAZY_LAPACK="${lapack_soname}" TRAILERCERT_LAZY_METIS="${metis_soname}")
   target_link_options(test_lazy_libraries PRIVATE LINKER:--as-needed)
 endif()
+
+# The tools' malloc policy: the heap's next MiB marked for transparent huge pages.
+trailercert_add_test(test_allocator_policy SOURCES test_allocator_policy.cpp LABELS "cli;fast")
