@@ -134,7 +134,17 @@ INSTANTIATE_TEST_SUITE_P(
         Malformed{"fractional index", "1\n1\n2\n1\n1 1 1.5 1 1\n", 5, "not an integer"},
         Malformed{"off-diagonal LP entry", "1\n1\n-2\n1\n1 1 1 2 1.0\n", 5, "off the diagonal"},
         Malformed{"entry twice", "1\n1\n2\n1\n1 1 1 2 1.0\n1 1 1 2 2.0\n", 6, "already given on line 5"},
-        Malformed{"asymmetric entry twice", "1\n1\n2\n1\n1 1 1 2 1.0\n1 1 2 1 1.5\n", 6, "mirror"}),
+        Malformed{"asymmetric entry twice", "1\n1\n2\n1\n1 1 1 2 1.0\n1 1 2 1 1.5\n", 6, "mirror"},
+        // Repeats after the entries have left both increasing orders (by matrix, by block),
+        // and a repeat on an earlier line than another error.
+        Malformed{"entry twice, out of order", "2\n2\n2 2\n1 1\n2 1 1 1 1.0\n1 2 1 2 1.0\n1 1 2 2 1.0\n2 1 1 1 3.0\n",
+                  8, "already given on line 5"},
+        Malformed{"mirror twice, out of order", "2\n2\n2 2\n1 1\n1 2 1 2 1.0\n2 1 1 1 1.0\n1 1 1 1 1.0\n1 2 2 1 3.0\n",
+                  8, "already given on line 5"},
+        Malformed{"entry twice, block-major", "2\n2\n2 2\n1 1\n1 1 1 1 1.0\n2 1 1 2 1.0\n1 2 1 1 1.0\n2 2 2 2 1.0\n2 1 2 1 3.0\n",
+                  9, "already given on line 6"},
+        Malformed{"repeat before a bad line", "1\n1\n2\n1\n1 1 1 2 1.0\n1 1 1 1 1.0\n1 1 2 1 3.0\n1 1 9 9 1.0\n", 7,
+                  "already given on line 5"}),
     testing::NameOf{});
 
 TEST(SdpaFormat, AcceptsSignedCountsGluedCommentsAndUnderflow) {

@@ -115,6 +115,7 @@ class SdpaLexer {
     return false;
   }
   long line() const { return line_; }
+  std::size_t offset() const { return std::min(pos_, text_.size()); }  // where the next line starts
   const std::string& source() const { return source_; }
   [[noreturn]] void fail(long line, const std::string& reason) const { throw FormatError(source_, line, reason); }
 
@@ -158,23 +159,35 @@ long parse_integer(const SdpaLexer& lex, const Token& t, const char* what) {
 }
 
 double parse_real(const SdpaLexer& lex, const Token& t, const char* what) {
-  std::string s(t.text);
-  for (char& ch : s)
-    if (ch == 'D' || ch == 'd') ch = 'e';  // Fortran exponents
-  const char* b = s.data();
-  if (!s.empty() && s[0] == '+') ++b;
+  // A NUL-terminated copy in which Fortran exponents (D) become e: on the stack for the usual
+  // lengths (a std::string of a 22-character number was an allocation per entry).
+  char local[64];
+  std::string long_copy;
+  const std::size_t size = t.text.size();
+  char* text = local;
+  if (size >= sizeof local) {
+    long_copy.assign(t.text);
+    text = long_copy.data();
+  } else {
+    std::copy(t.text.begin(), t.text.end(), local);
+    local[size] = '\0';
+  }
+  for (std::size_t i = 0; i < size; ++i)
+    if (text[i] == 'D' || text[i] == 'd') text[i] = 'e';
+  auto fail = [&](const char* reason) { lex.fail(t.line, std::string(what) + " '" + std::string(text, size) + "' " + reason); };
+  const char* b = text;
+  if (size > 0 && text[0] == '+') ++b;
   double v = 0;
-  auto [p, ec] = std::from_chars(b, s.data() + s.size(), v);
+  auto [p, ec] = std::from_chars(b, text + size, v);
   if (ec == std::errc::result_out_of_range) {
     // Out of range is an overflow (rejected) or an underflow to (sub)normal zero (accepted).
     const double approx = std::strtod(b, nullptr);
     if (std::isfinite(approx) && std::fabs(approx) < 1.0) return approx;
-    lex.fail(t.line, std::string(what) + " '" + s + "' is not a finite double");
+    fail("is not a finite double");
   }
-  if (ec == std::errc() && !std::isfinite(v)) lex.fail(t.line, std::string(what) + " '" + s + "' is not a finite double");
-  if (ec != std::errc() || p != s.data() + s.size())
-    lex.fail(t.line, std::string(what) + " '" + s + "' is not a number");
-  if (!std::isfinite(v)) lex.fail(t.line, std::string(what) + " '" + s + "' is not finite");
+  if (ec == std::errc() && !std::isfinite(v)) fail("is not a finite double");
+  if (ec != std::errc() || p != text + size) fail("is not a number");
+  if (!std::isfinite(v)) fail("is not finite");
   return v;
 }
 
@@ -229,8 +242,20 @@ Problem parse_sdpa(const std::string& text, const std::string& source_name) {
   if (pending_pos < pending.size())
     lex.fail(pending[pending_pos].line, "the objective vector c has more than m = " + std::to_string(m) + " entries");
 
-  // Entries: "matrix block row col value", one per line.
-  std::map<std::tuple<int, int, int, int>, long> seen;
+  // Entries: "matrix block row col value", one per line; at most one per line left.
+  const auto lines_left =
+      static_cast<std::size_t>(std::count(text.begin() + static_cast<std::ptrdiff_t>(lex.offset()), text.end(), '\n')) + 1;
+  problem.entries.reserve(lines_left);
+  // An entry given twice (also as its mirror) cannot occur while the entries come in strictly
+  // increasing order, by matrix and then block or by block and then matrix (the orders writers
+  // use), so the set of positions seen is built only from the first entry out of both orders
+  // on, from the lines kept till then.  (Its nodes, 55 000 of them for
+  // tdt-backward-box-1024, were 3.5 MiB of first-touched memory.)
+  using Position = std::tuple<int, int, int, int>;  // (matrix, block, row ≤ col), 0-based block
+  std::map<Position, long> seen;
+  bool by_matrix = true, by_block = true;  // the entries so far in strictly increasing order
+  std::vector<long> entry_lines;
+  entry_lines.reserve(lines_left);
   while (lex.next_line(line, false)) {
     const long ln = line[0].line;
     if (line.size() != 5)
@@ -252,13 +277,25 @@ Problem parse_sdpa(const std::string& text, const std::string& source_name) {
       lex.fail(ln, "index (" + std::to_string(row) + ", " + std::to_string(col) + ") is off the diagonal of LP block " +
                        std::to_string(blk));
     if (row > col) std::swap(row, col);
-    auto key = std::make_tuple(int(mat), int(blk - 1), int(row - 1), int(col - 1));
-    auto [it, inserted] = seen.emplace(key, ln);
+    const Position key{int(mat), int(blk - 1), int(row - 1), int(col - 1)};
+    if ((by_matrix || by_block) && !problem.entries.empty()) {
+      const Entry& p = problem.entries.back();
+      by_matrix = by_matrix && Position{p.matrix, p.block, p.row, p.col} < key;
+      by_block = by_block && std::tie(p.block, p.matrix, p.row, p.col) <
+                                 std::tie(std::get<1>(key), std::get<0>(key), std::get<2>(key), std::get<3>(key));
+      if (!by_matrix && !by_block)  // from here on by the set: the entries so far go in first
+        for (std::size_t k = 0; k < problem.entries.size(); ++k) {
+          const Entry& e = problem.entries[k];
+          seen.emplace_hint(seen.end(), Position{e.matrix, e.block, e.row, e.col}, entry_lines[k]);
+        }
+    }
+    auto [it, inserted] = (by_matrix || by_block) ? std::pair{seen.end(), true} : seen.emplace(key, ln);
     if (!inserted)
       lex.fail(ln, "entry (matrix " + std::to_string(mat) + ", block " + std::to_string(blk) + ", " +
                        std::to_string(row) + ", " + std::to_string(col) + ") was already given on line " +
                        std::to_string(it->second) + " (possibly as its mirror)");
     problem.entries.push_back({int(mat), int(blk - 1), int(row - 1), int(col - 1), value});
+    if (by_matrix || by_block) entry_lines.push_back(ln);
   }
   return problem;
 }
@@ -266,10 +303,16 @@ Problem parse_sdpa(const std::string& text, const std::string& source_name) {
 Problem read_sdpa(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FormatError(path, 0, "cannot open the file");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
+  // Read whole into one string (through a stringstream it was copied twice more; 1.5 MiB for
+  // tdt-backward-box-1024, and each copy's pages are first touched).
+  std::string text;
+  std::error_code size_unknown;
+  const auto size = std::filesystem::file_size(path, size_unknown);
+  if (!size_unknown) text.reserve(static_cast<std::size_t>(size));
+  char chunk[1 << 16];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) text.append(chunk, static_cast<std::size_t>(in.gcount()));
   if (in.bad()) throw FormatError(path, 0, "cannot read the file");
-  return parse_sdpa(buffer.str(), path);
+  return parse_sdpa(text, path);
 }
 
 std::string format_sdpa(const Problem& problem) {
