@@ -34,7 +34,7 @@ endif()
 get_property(sdp_tool_no_pie GLOBAL PROPERTY TRAILERCERT_SDP_TOOL_NO_PIE)
 if(sdp_tool_no_pie AND CMAKE_READELF)
   add_test(NAME SdpExecutable.IsPositionDependent
-    COMMAND sh -c "\"$1\" -h \"$2\" | grep -Eq 'Type: +EXEC'" sh ${CMAKE_READELF} $<TARGET_FILE:trailercert-sdp>)
+    COMMAND sh -c "LC_ALL=C \"$1\" -h \"$2\" | grep -Eq 'Type: +EXEC'" sh ${CMAKE_READELF} $<TARGET_FILE:trailercert-sdp>)
   set_tests_properties(SdpExecutable.IsPositionDependent PROPERTIES LABELS "fast;cli")
 endif()
 # Its code laid out by tools/trailercert-sdp/hot-sections.txt (TRAILERCERT_ORDER_SDP_TOOL): the

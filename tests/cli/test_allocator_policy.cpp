@@ -21,11 +21,16 @@
 
 namespace {
 
-// The VmFlags of the mapping of /proc/self/smaps that holds `address` ("" when none does).
-std::string vm_flags_at(const void* address) {
+// The mapping of /proc/self/smaps that holds `address`: its first line (range, permissions,
+// name) and its VmFlags; both empty when no mapping holds it.
+struct Mapping {
+  std::string header, flags;
+};
+Mapping mapping_at(const void* address) {
   const auto a = reinterpret_cast<std::uintptr_t>(address);
   std::ifstream smaps("/proc/self/smaps");
   std::string line;
+  Mapping current;
   bool inside = false;
   while (std::getline(smaps, line)) {
     std::uintptr_t lo = 0, hi = 0;
@@ -33,11 +38,12 @@ std::string vm_flags_at(const void* address) {
     std::istringstream range(line);
     if (range >> std::hex >> lo >> dash >> hi && dash == '-') {
       inside = lo <= a && a < hi;
+      current.header = line;
       continue;
     }
-    if (inside && line.rfind("VmFlags:", 0) == 0) return line.substr(8);
+    if (inside && line.rfind("VmFlags:", 0) == 0) return {current.header, line.substr(8)};
   }
-  return "";
+  return {};
 }
 
 // THP on request: "[always]" or "[madvise]" in the kernel's setting.
@@ -63,9 +69,12 @@ TEST(AllocatorPolicy, MarksTheHeapsNextMebibytesForHugePages) {
   // What is allocated next comes from the marked top of the heap: its middle is in a mapping
   // madvised MADV_HUGEPAGE ("hg").
   std::vector<char> next(std::size_t{6} << 20, 1);
-  const std::string flags = vm_flags_at(next.data() + next.size() / 2);
-  ASSERT_FALSE(flags.empty()) << "no mapping found in /proc/self/smaps";
-  EXPECT_NE(flags.find(" hg"), std::string::npos) << "VmFlags:" << flags;
+  const Mapping m = mapping_at(next.data() + next.size() / 2);
+  ASSERT_FALSE(m.header.empty()) << "no mapping found in /proc/self/smaps";
+  // Another allocator in the process (valgrind's, an LD_PRELOADed one, a sanitizer's) does not
+  // take the block from glibc's heap: nothing to test then.
+  if (m.header.find("[heap]") == std::string::npos) GTEST_SKIP() << "not glibc's heap: " << m.header;
+  EXPECT_NE(m.flags.find(" hg"), std::string::npos) << m.header << "\nVmFlags:" << m.flags;
 }
 
 }  // namespace

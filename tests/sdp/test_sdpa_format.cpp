@@ -124,6 +124,7 @@ INSTANTIATE_TEST_SUITE_P(
         Malformed{"c infinite", "1\n1\n2\ninf\n", 4, "finite"},
         Malformed{"c NaN", "1\n1\n2\nnan\n", 4, "finite"},
         Malformed{"c overflow", "1\n1\n2\n1e999\n", 4, "finite"},
+        Malformed{"c underflow with trailing junk", "1\n1\n2\n1e-400xyz\n", 4, "not a number"},
         Malformed{"truncated entry", "1\n1\n2\n1\n1 1 1 1\n", 5, "5 fields"},
         Malformed{"matrix out of range", "1\n1\n2\n1\n2 1 1 1 1.0\n", 5, "matrix number 2"},
         Malformed{"block out of range", "1\n1\n2\n1\n1 2 1 1 1.0\n", 5, "block number 2"},

@@ -1,7 +1,9 @@
 // `trailercert sdp solve FILE.dat-s` and `trailercert-sdp FILE.dat-s` (sdp_cli.hpp): our
 // interior-point solver on an SDPA sparse file.  Uses nothing of the other modules, not even
 // InputError, so that trailercert-sdp links the solver alone.
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -31,14 +33,19 @@ struct SdpSolveOptions {
 
 // The memory a solve of `problem` is expected to touch (for back_heap_with_huge_pages): the
 // Schur complement (m² doubles, twice where Eigen factors a copy), some 32 n×n matrices per PSD
-// block, a few per LP entry, and the terms' copies of the entries.  An estimate: only speed
-// depends on it.
+// block and a few doubles per LP entry, the terms' copies of the entries, and about 8 KiB of
+// small allocations per PSD block (its matrices' and terms' headers: tdt-backward-box-1024's
+// 1 024 blocks of order 4 touch 13 MiB).  An estimate, on the high side rather than the low
+// (memory reserved but never touched costs nothing): only speed depends on it.
 std::size_t expected_solve_bytes(const sdp::Problem& problem) {
   const double m = problem.num_variables;
-  double blocks = 0;
-  for (const sdp::Block& b : problem.blocks)
-    blocks += b.kind == sdp::BlockKind::psd ? double(b.dim) * double(b.dim) : 4.0 * double(b.dim);
-  return static_cast<std::size_t>(8 * (2 * m * m + 32 * blocks) + 64 * double(problem.entries.size()));
+  double squares = 0, psd_blocks = 0;
+  for (const sdp::Block& b : problem.blocks) {
+    squares += b.kind == sdp::BlockKind::psd ? double(b.dim) * double(b.dim) : 4.0 * double(b.dim);
+    psd_blocks += b.kind == sdp::BlockKind::psd ? 1 : 0;
+  }
+  const double bytes = 8 * (2 * m * m + 32 * squares) + 96 * double(problem.entries.size()) + 8192 * psd_blocks;
+  return static_cast<std::size_t>(std::min(bytes, 1e15));  // in range for the conversion
 }
 
 // 0 solved; 1 infeasible (a negative answer, with a certificate); 3 anything else.
@@ -85,7 +92,7 @@ int run_sdp_solve(const SdpSolveOptions& o) {
   // reader reports it).
   std::error_code size_error;
   const auto file_bytes = std::filesystem::file_size(o.file, size_error);
-  if (!size_error) back_heap_with_huge_pages(4 * static_cast<std::size_t>(file_bytes));
+  if (!size_error) back_heap_with_huge_pages(4 * static_cast<std::size_t>(std::min<std::uintmax_t>(file_bytes, std::uintmax_t{1} << 28)));
   try {
     problem = sdp::read_sdpa(o.file);
   } catch (const sdp::FormatError& e) {

@@ -179,8 +179,9 @@ double parse_real(const SdpaLexer& lex, const Token& t, const char* what) {
   if (size > 0 && text[0] == '+') ++b;
   double v = 0;
   auto [p, ec] = std::from_chars(b, text + size, v);
-  if (ec == std::errc::result_out_of_range) {
-    // Out of range is an overflow (rejected) or an underflow to (sub)normal zero (accepted).
+  if (ec == std::errc::result_out_of_range && p == text + size) {
+    // Out of range is an overflow (rejected) or an underflow to (sub)normal zero (accepted);
+    // either way the whole token must be the number ("1e-400xyz" is not one).
     const double approx = std::strtod(b, nullptr);
     if (std::isfinite(approx) && std::fabs(approx) < 1.0) return approx;
     fail("is not a finite double");
@@ -242,10 +243,12 @@ Problem parse_sdpa(const std::string& text, const std::string& source_name) {
   if (pending_pos < pending.size())
     lex.fail(pending[pending_pos].line, "the objective vector c has more than m = " + std::to_string(m) + " entries");
 
-  // Entries: "matrix block row col value", one per line; at most one per line left.
-  const auto lines_left =
-      static_cast<std::size_t>(std::count(text.begin() + static_cast<std::ptrdiff_t>(lex.offset()), text.end(), '\n')) + 1;
-  problem.entries.reserve(lines_left);
+  // Entries: "matrix block row col value", one per line: at most one per line left, and one
+  // per 10 characters (the shortest entry line, "1 1 1 1 1\n"), whichever is fewer.
+  const auto rest = text.begin() + static_cast<std::ptrdiff_t>(lex.offset());
+  const auto most_entries = std::min(static_cast<std::size_t>(std::count(rest, text.end(), '\n')) + 1,
+                                     static_cast<std::size_t>(text.end() - rest) / 10 + 1);
+  problem.entries.reserve(most_entries);
   // An entry given twice (also as its mirror) cannot occur while the entries come in strictly
   // increasing order, by matrix and then block or by block and then matrix (the orders writers
   // use), so the set of positions seen is built only from the first entry out of both orders
@@ -254,8 +257,8 @@ Problem parse_sdpa(const std::string& text, const std::string& source_name) {
   using Position = std::tuple<int, int, int, int>;  // (matrix, block, row ≤ col), 0-based block
   std::map<Position, long> seen;
   bool by_matrix = true, by_block = true;  // the entries so far in strictly increasing order
-  std::vector<long> entry_lines;
-  entry_lines.reserve(lines_left);
+  std::vector<long> entry_lines;  // dropped once the set is built
+  entry_lines.reserve(most_entries);
   while (lex.next_line(line, false)) {
     const long ln = line[0].line;
     if (line.size() != 5)
@@ -283,11 +286,13 @@ Problem parse_sdpa(const std::string& text, const std::string& source_name) {
       by_matrix = by_matrix && Position{p.matrix, p.block, p.row, p.col} < key;
       by_block = by_block && std::tie(p.block, p.matrix, p.row, p.col) <
                                  std::tie(std::get<1>(key), std::get<0>(key), std::get<2>(key), std::get<3>(key));
-      if (!by_matrix && !by_block)  // from here on by the set: the entries so far go in first
+      if (!by_matrix && !by_block) {  // from here on by the set: the entries so far go in first
         for (std::size_t k = 0; k < problem.entries.size(); ++k) {
           const Entry& e = problem.entries[k];
           seen.emplace_hint(seen.end(), Position{e.matrix, e.block, e.row, e.col}, entry_lines[k]);
         }
+        std::vector<long>().swap(entry_lines);
+      }
     }
     auto [it, inserted] = (by_matrix || by_block) ? std::pair{seen.end(), true} : seen.emplace(key, ln);
     if (!inserted)
