@@ -62,8 +62,7 @@ TEST(AllocatorPolicy, MarksTheHeapsNextMebibytesForHugePages) {
   GTEST_SKIP() << "AddressSanitizer's allocator is not glibc's heap";
 #endif
   if (!kernel_offers_huge_pages()) GTEST_SKIP() << "this kernel has transparent huge pages off";
-  if (std::getenv("GLIBC_TUNABLES") || std::getenv("MALLOC_MMAP_THRESHOLD_") || std::getenv("MALLOC_TRIM_THRESHOLD_"))
-    GTEST_SKIP() << "the policy leaves a user's own malloc settings alone";
+  if (trailercert::cli::detail::user_tunes_malloc()) GTEST_SKIP() << "the policy leaves a user's own malloc settings alone";
   trailercert::cli::keep_freed_memory();
   trailercert::cli::back_heap_with_huge_pages(std::size_t{8} << 20);
   // What is allocated next comes from the marked top of the heap: its middle is in a mapping

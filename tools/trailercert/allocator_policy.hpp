@@ -17,14 +17,19 @@
 namespace trailercert::cli {
 
 namespace detail {
-// A user's own malloc settings, which the policies below leave alone: GLIBC_TUNABLES or any of
-// glibc's MALLOC_* variables (MALLOC_PERTURB_, for one, fills every block on malloc and free).
-inline bool user_tunes_malloc() {
-  if (std::getenv("GLIBC_TUNABLES")) return true;
-  for (const char* name : {"MALLOC_MMAP_THRESHOLD_", "MALLOC_TRIM_THRESHOLD_", "MALLOC_TOP_PAD_", "MALLOC_MMAP_MAX_",
-                           "MALLOC_PERTURB_", "MALLOC_CHECK_", "MALLOC_ARENA_MAX", "MALLOC_ARENA_TEST"})
+// A user's own choice of where glibc's malloc keeps memory, which keep_freed_memory leaves alone.
+inline bool user_sets_malloc_thresholds() {
+  for (const char* name : {"GLIBC_TUNABLES", "MALLOC_MMAP_THRESHOLD_", "MALLOC_TRIM_THRESHOLD_", "MALLOC_TOP_PAD_",
+                           "MALLOC_MMAP_MAX_"})
     if (std::getenv(name)) return true;
   return false;
+}
+// ... and what else makes back_heap_with_huge_pages stand aside: MALLOC_PERTURB_ fills every
+// block on malloc and free (the reservation would touch all of it), MALLOC_CHECK_ changes the
+// allocator's bookkeeping.  (MALLOC_ARENA_MAX and the like, common in containers, concern
+// other threads' arenas, not the main heap: left out.)
+inline bool user_tunes_malloc() {
+  return user_sets_malloc_thresholds() || std::getenv("MALLOC_PERTURB_") || std::getenv("MALLOC_CHECK_");
 }
 // Whether keep_freed_memory's policy is in force (both of its mallopt calls succeeded).
 inline bool& freed_memory_kept() {
@@ -40,10 +45,10 @@ inline bool& freed_memory_kept() {
 // 3206 page faults and 164 ms a solve against 954 and 139 ms with this policy (docs/sdp.md).
 // The cost: memory freed stays with the process, up to 64 MiB at the heap's top plus what is
 // free below it; peak RSS rose 1–5 % on the SDPLIB files (gpp100 10.9 → 11.5 MiB).  A user's
-// own setting (GLIBC_TUNABLES, MALLOC_*) is left alone.
+// own setting (GLIBC_TUNABLES, MALLOC_MMAP_THRESHOLD_ and the like) is left alone.
 inline void keep_freed_memory() {
 #if defined(__GLIBC__) && defined(M_MMAP_THRESHOLD) && defined(M_TRIM_THRESHOLD)
-  if (detail::user_tunes_malloc()) return;
+  if (detail::user_sets_malloc_thresholds()) return;
   // 32 MiB: the largest threshold mallopt(3) documents for 64-bit systems (a failed call, as
   // on a 32-bit one, leaves glibc's default: only speed depends on it).
   detail::freed_memory_kept() = mallopt(M_MMAP_THRESHOLD, 32 << 20) == 1 && mallopt(M_TRIM_THRESHOLD, 64 << 20) == 1;
