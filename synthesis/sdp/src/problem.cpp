@@ -254,10 +254,13 @@ Problem parse_sdpa(const std::string& text, const std::string& source_name) {
   // use), so the set of positions seen is built only from the first entry out of both orders
   // on, from the lines kept till then.  (Its nodes, 55 000 of them for
   // tdt-backward-box-1024, were 3.5 MiB of first-touched memory.)
-  using Position = std::tuple<int, int, int, int>;  // (matrix, block, row ≤ col), 0-based block
+  // The two orders, and a position's key in the set (each entry's row ≤ col, 0-based).
+  auto matrix_major = [](const Entry& e) { return std::tie(e.matrix, e.block, e.row, e.col); };
+  auto block_major = [](const Entry& e) { return std::tie(e.block, e.matrix, e.row, e.col); };
+  using Position = std::tuple<int, int, int, int>;
   std::map<Position, long> seen;
   bool by_matrix = true, by_block = true;  // the entries so far in strictly increasing order
-  std::vector<long> entry_lines;  // dropped once the set is built
+  std::vector<long> entry_lines;           // their lines, while they are; dropped once the set is built
   entry_lines.reserve(most_entries);
   while (lex.next_line(line, false)) {
     const long ln = line[0].line;
@@ -280,27 +283,24 @@ Problem parse_sdpa(const std::string& text, const std::string& source_name) {
       lex.fail(ln, "index (" + std::to_string(row) + ", " + std::to_string(col) + ") is off the diagonal of LP block " +
                        std::to_string(blk));
     if (row > col) std::swap(row, col);
-    const Position key{int(mat), int(blk - 1), int(row - 1), int(col - 1)};
+    const Entry entry{int(mat), int(blk - 1), int(row - 1), int(col - 1), value};
     if ((by_matrix || by_block) && !problem.entries.empty()) {
-      const Entry& p = problem.entries.back();
-      by_matrix = by_matrix && Position{p.matrix, p.block, p.row, p.col} < key;
-      by_block = by_block && std::tie(p.block, p.matrix, p.row, p.col) <
-                                 std::tie(std::get<1>(key), std::get<0>(key), std::get<2>(key), std::get<3>(key));
+      const Entry& previous = problem.entries.back();
+      by_matrix = by_matrix && matrix_major(previous) < matrix_major(entry);
+      by_block = by_block && block_major(previous) < block_major(entry);
       if (!by_matrix && !by_block) {  // from here on by the set: the entries so far go in first
-        for (std::size_t k = 0; k < problem.entries.size(); ++k) {
-          const Entry& e = problem.entries[k];
-          seen.emplace_hint(seen.end(), Position{e.matrix, e.block, e.row, e.col}, entry_lines[k]);
-        }
+        for (std::size_t k = 0; k < problem.entries.size(); ++k) seen.emplace(matrix_major(problem.entries[k]), entry_lines[k]);
         std::vector<long>().swap(entry_lines);
       }
     }
-    auto [it, inserted] = (by_matrix || by_block) ? std::pair{seen.end(), true} : seen.emplace(key, ln);
-    if (!inserted)
+    if (by_matrix || by_block) {
+      entry_lines.push_back(ln);
+    } else if (auto [it, inserted] = seen.emplace(matrix_major(entry), ln); !inserted) {
       lex.fail(ln, "entry (matrix " + std::to_string(mat) + ", block " + std::to_string(blk) + ", " +
                        std::to_string(row) + ", " + std::to_string(col) + ") was already given on line " +
                        std::to_string(it->second) + " (possibly as its mirror)");
-    problem.entries.push_back({int(mat), int(blk - 1), int(row - 1), int(col - 1), value});
-    if (by_matrix || by_block) entry_lines.push_back(ln);
+    }
+    problem.entries.push_back(entry);
   }
   return problem;
 }
