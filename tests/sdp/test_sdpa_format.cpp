@@ -1,8 +1,11 @@
 // The SDPA sparse format: round trip, and every malformed-file rule with its line number.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include "sdp_test_support.hpp"
 #include "trailercert/sdp.hpp"
@@ -167,6 +170,62 @@ TEST(SdpaFormat, HugeDeclaredCountsAreRejectedWithoutAllocating) {
 
 TEST(SdpaFormat, MissingFileIsAFormatError) {
   EXPECT_THROW(read_sdpa("/nonexistent/trailercert.dat-s"), FormatError);
+  EXPECT_THROW(read_sdpa_shape("/nonexistent/trailercert.dat-s"), FormatError);
+}
+
+// read_sdpa_shape reads the header alone: the same m and blocks as read_sdpa, also for a header
+// longer than the first part it reads, and the same error for a bad header; what follows the
+// block sizes is not read.
+TEST(SdpaFormat, ShapeFromTheHeaderAlone) {
+  const auto dir = std::filesystem::temp_directory_path() / ("trailercert-sdpa-shape-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  auto write = [&](const std::string& name, const std::string& text) {
+    const auto path = (dir / name).string();
+    std::ofstream(path) << text;
+    return path;
+  };
+  auto expect_same = [](const std::string& path) {
+    const Shape shape = read_sdpa_shape(path);
+    const Problem problem = read_sdpa(path);
+    EXPECT_EQ(shape.num_variables, problem.num_variables);
+    ASSERT_EQ(shape.blocks.size(), problem.blocks.size());
+    for (std::size_t k = 0; k < shape.blocks.size(); ++k) {
+      EXPECT_EQ(shape.blocks[k].kind, problem.blocks[k].kind);
+      EXPECT_EQ(shape.blocks[k].dim, problem.blocks[k].dim);
+    }
+  };
+  expect_same(write("small.dat-s", kSmall));
+  const Shape small = read_sdpa_shape((dir / "small.dat-s").string());
+  EXPECT_EQ(small.num_variables, 2);
+  ASSERT_EQ(small.blocks.size(), 2u);
+  EXPECT_EQ(small.blocks[1].kind, BlockKind::lp);
+  EXPECT_EQ(small.blocks[1].dim, 3);
+  // 40 000 blocks, 10 sizes a line: about 85 KiB of header.
+  std::string many = "1\n40000\n";
+  for (int k = 0; k < 40000; ++k) many += (k % 7 == 0 ? "-2" : "3") + std::string(k % 10 == 9 ? "\n" : " ");
+  many += "1.0\n1 1 1 1 1.0\n";
+  expect_same(write("many.dat-s", many));
+  // A bad block size after the first 64 KiB: reported from the whole file, as read_sdpa does.
+  std::string late = many;
+  late.replace(late.find("3 3 3", 70000), 1, "0");  // past the first 64 KiB
+  const auto late_path = write("late.dat-s", late);
+  try {
+    read_sdpa_shape(late_path);
+    FAIL() << "accepted";
+  } catch (const FormatError& e) {
+    try {
+      read_sdpa(late_path);
+      FAIL() << "accepted";
+    } catch (const FormatError& full) {
+      EXPECT_EQ(e.line(), full.line());
+      EXPECT_STREQ(e.what(), full.what());
+    }
+  }
+  // The entries are not read: a bad one does not matter to the shape.
+  const auto bad_entry = write("bad-entry.dat-s", std::string(kSmall) + "x y z\n");
+  EXPECT_EQ(read_sdpa_shape(bad_entry).num_variables, 2);
+  EXPECT_THROW(read_sdpa(bad_entry), FormatError);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(SdpaFormat, ValidateNamesTheRule) {

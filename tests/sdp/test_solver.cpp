@@ -690,5 +690,24 @@ TEST(SdpSolver, DimacsErrorsOfThePlantedPairVanish) {
   EXPECT_GT(dimacs_errors(t.problem, x, r.solution.Z, r.solution.Y)[2], 1e-5);
 }
 
+// The thresholds of may_use_system_libraries are those of the routes that call BLAS, LAPACK and
+// CHOLMOD (dense_lapack.hpp, schur.hpp); tests/cli runs the solver on each side of them with the
+// libraries unloadable.
+TEST(SdpSolver, OnlyLargeShapesMayUseTheSystemLibraries) {
+  const Settings automatic;
+  EXPECT_FALSE(may_use_system_libraries({199, {{BlockKind::psd, 63}, {BlockKind::lp, 5000}}}, automatic));
+  EXPECT_TRUE(may_use_system_libraries({200, {{BlockKind::psd, 4}}}, automatic));
+  EXPECT_TRUE(may_use_system_libraries({1, {{BlockKind::psd, 4}, {BlockKind::psd, 64}}}, automatic));
+  Settings sparse;
+  sparse.linear_solver = LinearSolver::sparse;
+  EXPECT_TRUE(may_use_system_libraries({1, {{BlockKind::psd, 2}}}, sparse));
+  Settings extended;
+  extended.precision = Precision::extended;
+  EXPECT_FALSE(may_use_system_libraries({500, {{BlockKind::psd, 100}}}, extended));
+  Settings standard;
+  standard.precision = Precision::standard;
+  EXPECT_TRUE(may_use_system_libraries({500, {{BlockKind::psd, 100}}}, standard));
+}
+
 }  // namespace
 }  // namespace trailercert::sdp

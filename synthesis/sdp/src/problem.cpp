@@ -192,49 +192,85 @@ double parse_real(const SdpaLexer& lex, const Token& t, const char* what) {
   return v;
 }
 
-}  // namespace
+// The whole file in one string (through a stringstream it was copied twice more; 1.5 MiB for
+// tdt-backward-box-1024, and each copy's pages are first touched).
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw FormatError(path, 0, "cannot open the file");
+  std::string text;
+  std::error_code size_unknown;
+  const auto size = std::filesystem::file_size(path, size_unknown);
+  if (!size_unknown) text.reserve(static_cast<std::size_t>(size));
+  char chunk[1 << 16];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) text.append(chunk, static_cast<std::size_t>(in.gcount()));
+  if (in.bad()) throw FormatError(path, 0, "cannot read the file");
+  return text;
+}
 
-Problem parse_sdpa(const std::string& text, const std::string& source_name) {
-  SdpaLexer lex(text, source_name);
-  std::vector<Token> line;
-  Problem problem;
-
-  // m and the number of blocks: the first number on each of their lines (SDPA allows a
-  // trailing comment such as "= mDIM").
-  if (!lex.next_line(line, true)) lex.fail(lex.line(), "truncated: the number of variables m is missing");
-  auto before_comment = [](Token t) {  // "2=mDIM": the count ends where the comment begins
-    const auto eq = t.text.find('=');
-    if (eq != std::string_view::npos && eq > 0) t.text = t.text.substr(0, eq);
-    return t;
-  };
-  const long m = parse_integer(lex, before_comment(line[0]), "the number of variables m");
-  if (m < 0 || m > 100000000) lex.fail(line[0].line, "m = " + std::to_string(m) + " must be in [0, 1e8]");
-  if (!lex.next_line(line, true)) lex.fail(lex.line(), "truncated: the number of blocks is missing");
-  const long nblocks = parse_integer(lex, before_comment(line[0]), "the number of blocks");
-  if (nblocks < 1 || nblocks > 100000000)
-    lex.fail(line[0].line, "the number of blocks " + std::to_string(nblocks) + " must be in [1, 1e8]");
-
-  // Block sizes, then c: a stream of numbers that may span lines.
+// The header, as far as the block sizes: m, the number of blocks and their sizes into `shape`.
+// `next_number_token` then continues with the objective vector.  The sizes may span lines, so
+// the tokens of the line in progress are held in `pending` from `pending_pos` on.
+struct HeaderReader {
+  explicit HeaderReader(SdpaLexer& lexer) : lex(lexer) {}
+  SdpaLexer& lex;
   std::vector<Token> pending;
   std::size_t pending_pos = 0;
-  auto next_number_token = [&](const char* missing) -> Token {
+
+  Token next_number_token(const char* missing) {
     while (pending_pos >= pending.size()) {
       pending_pos = 0;
       if (!lex.next_line(pending, true)) lex.fail(lex.line(), std::string("truncated: ") + missing);
     }
     return pending[pending_pos++];
-  };
-  problem.num_variables = static_cast<int>(m);
-  for (long k = 0; k < nblocks; ++k) {
-    Token t = next_number_token("the block sizes end early");
-    long size = parse_integer(lex, t, "the block size");
-    if (size == 0 || std::labs(size) > 1000000)
-      lex.fail(t.line, "block " + std::to_string(k + 1) + " has size " + std::to_string(size) +
-                           "; it must be nonzero (negative: an LP block) with |size| <= 1e6");
-    problem.blocks.push_back({size > 0 ? BlockKind::psd : BlockKind::lp, static_cast<int>(std::labs(size))});
   }
-  if (pending_pos < pending.size())
-    lex.fail(pending[pending_pos].line, "more block sizes than the " + std::to_string(nblocks) + " declared");
+
+  Shape read() {
+    Shape shape;
+    std::vector<Token> line;
+    // m and the number of blocks: the first number on each of their lines (SDPA allows a
+    // trailing comment such as "= mDIM").
+    if (!lex.next_line(line, true)) lex.fail(lex.line(), "truncated: the number of variables m is missing");
+    auto before_comment = [](Token t) {  // "2=mDIM": the count ends where the comment begins
+      const auto eq = t.text.find('=');
+      if (eq != std::string_view::npos && eq > 0) t.text = t.text.substr(0, eq);
+      return t;
+    };
+    const long m = parse_integer(lex, before_comment(line[0]), "the number of variables m");
+    if (m < 0 || m > 100000000) lex.fail(line[0].line, "m = " + std::to_string(m) + " must be in [0, 1e8]");
+    if (!lex.next_line(line, true)) lex.fail(lex.line(), "truncated: the number of blocks is missing");
+    const long nblocks = parse_integer(lex, before_comment(line[0]), "the number of blocks");
+    if (nblocks < 1 || nblocks > 100000000)
+      lex.fail(line[0].line, "the number of blocks " + std::to_string(nblocks) + " must be in [1, 1e8]");
+    shape.num_variables = static_cast<int>(m);
+    for (long k = 0; k < nblocks; ++k) {
+      Token t = next_number_token("the block sizes end early");
+      long size = parse_integer(lex, t, "the block size");
+      if (size == 0 || std::labs(size) > 1000000)
+        lex.fail(t.line, "block " + std::to_string(k + 1) + " has size " + std::to_string(size) +
+                             "; it must be nonzero (negative: an LP block) with |size| <= 1e6");
+      shape.blocks.push_back({size > 0 ? BlockKind::psd : BlockKind::lp, static_cast<int>(std::labs(size))});
+    }
+    if (pending_pos < pending.size())
+      lex.fail(pending[pending_pos].line, "more block sizes than the " + std::to_string(nblocks) + " declared");
+    return shape;
+  }
+};
+
+}  // namespace
+
+Problem parse_sdpa(const std::string& text, const std::string& source_name) {
+  SdpaLexer lex(text, source_name);
+  HeaderReader header(lex);
+  Shape shape = header.read();
+  Problem problem;
+  problem.num_variables = shape.num_variables;
+  problem.blocks = std::move(shape.blocks);
+  const long m = problem.num_variables;
+  const long nblocks = static_cast<long>(problem.blocks.size());
+  std::vector<Token> line;
+  auto next_number_token = [&](const char* missing) { return header.next_number_token(missing); };
+  auto& pending = header.pending;
+  auto& pending_pos = header.pending_pos;
   // Read before allocating: a three-line file must not make the reader allocate for m = 1e8.
   std::vector<double> c;
   c.reserve(static_cast<std::size_t>(std::min<long>(m, 1 << 20)));
@@ -305,20 +341,32 @@ Problem parse_sdpa(const std::string& text, const std::string& source_name) {
   return problem;
 }
 
-Problem read_sdpa(const std::string& path) {
+Shape read_sdpa_shape(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FormatError(path, 0, "cannot open the file");
-  // Read whole into one string (through a stringstream it was copied twice more; 1.5 MiB for
-  // tdt-backward-box-1024, and each copy's pages are first touched).
-  std::string text;
-  std::error_code size_unknown;
-  const auto size = std::filesystem::file_size(path, size_unknown);
-  if (!size_unknown) text.reserve(static_cast<std::size_t>(size));
-  char chunk[1 << 16];
-  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) text.append(chunk, static_cast<std::size_t>(in.gcount()));
+  // The first 64 KiB up to their last line break (a number is never cut) hold the header of
+  // any file but one with thousands of blocks; otherwise, or when that part is not a header,
+  // the whole file decides, with read_sdpa's messages.
+  std::string text(std::size_t{1} << 16, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
   if (in.bad()) throw FormatError(path, 0, "cannot read the file");
-  return parse_sdpa(text, path);
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (!in.eof()) {
+    const auto last_break = text.rfind('\n');
+    text.resize(last_break == std::string::npos ? 0 : last_break + 1);
+    try {
+      SdpaLexer lex(text, path);
+      return HeaderReader(lex).read();
+    } catch (const FormatError&) {
+      // Read on: the header is longer, or its error is reported from the whole file.
+    }
+    text = read_file(path);
+  }
+  SdpaLexer lex(text, path);
+  return HeaderReader(lex).read();
 }
+
+Problem read_sdpa(const std::string& path) { return parse_sdpa(read_file(path), path); }
 
 std::string format_sdpa(const Problem& problem) {
   if (std::string why = problem.validate(); !why.empty()) throw std::invalid_argument("format_sdpa: " + why);

@@ -15,6 +15,10 @@
 
 TRAILERCERT_SDP_DETAIL_BEGIN
 
+// Variables from which the automatic choice considers the sparse Schur factorization (Settings;
+// Solver::setup).
+inline constexpr int kSparseSchurVariables = 200;
+
 class SchurSystem {
  public:
   // `pattern`: the (i ≤ j) pairs that may be nonzero, used by the sparse path only.

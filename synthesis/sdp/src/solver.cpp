@@ -136,7 +136,11 @@ std::array<Real, 6> dimacs_errors_of_valid(const Problem& problem, const Vec& x,
   for (std::size_t k = 0; k < nb; ++k) {
     rd2 += rd[k].squaredNorm();
     yz += (Y[k].array() * Z[k].array()).sum();
-    auto lmin = [](const Mat& M) {
+    const bool lp = problem.blocks[k].kind == BlockKind::lp;
+    auto lmin = [lp](const Mat& M) {
+      // An LP block is diagonal: its eigenvalues are its entries (no n×n eigensolve, and no
+      // LAPACK for a problem that otherwise never calls it: may_use_system_libraries).
+      if (lp) return M.rows() > 0 ? M.diagonal().minCoeff() : Real(0);
       const Mat symmetric = 0.5 * (M + M.transpose());
       // Large blocks by LAPACK: Eigen's tridiagonalization of Y and Z was 4 % of the samples
       // (perf) of a solve with one 500×500 block, a max-cut problem.
@@ -325,9 +329,6 @@ constexpr Real kCheckpointError = 1e-5;
 // gpp100 43 → 34, control4 31 → 27 (solved), mcp100 12 → 11, the rest as before or one or three
 // more; with 2 only gpp100 changed (36).
 constexpr Real kSeparateStepRatio = 1.5;
-
-// Variables from which the automatic choice considers the sparse Schur factorization (Settings).
-constexpr int kSparseSchurVariables = 200;
 
 // The largest α ≤ cap with M + αΔ ⪰ 0, M = LLᵀ.  Most blocks do not limit the common step:
 // one Cholesky factorization of M + cap·Δ shows that, and only a block that fails it needs
@@ -1967,6 +1968,16 @@ Result solve_unreduced(const Problem& problem, const Settings& settings, std::os
   return finish(std::move(extended), true);
 }
 }  // namespace
+
+bool may_use_system_libraries(const Shape& shape, const Settings& settings) {
+  if (!detail::kSystemLibraries || settings.precision == Precision::extended) return false;
+  if (settings.linear_solver == LinearSolver::sparse) return true;
+  // The dense Schur complement goes to LAPACK from kLapackSchurOrder rows, the automatic choice
+  // considers CHOLMOD from kSparseSchurVariables (facial reduction only removes variables).
+  if (shape.num_variables >= std::min<Eigen::Index>(detail::kLapackSchurOrder, detail::kSparseSchurVariables)) return true;
+  return std::any_of(shape.blocks.begin(), shape.blocks.end(),
+                     [](const Block& b) { return b.kind == BlockKind::psd && b.dim >= detail::kLapackOrder; });
+}
 
 Result solve(const Problem& problem, const Settings& settings, std::ostream* log) {
   std::string why;

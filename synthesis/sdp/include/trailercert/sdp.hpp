@@ -86,6 +86,15 @@ class FormatError : public std::runtime_error {
 // its mirror), each with the line number.  The writer round-trips every double exactly.
 Problem read_sdpa(const std::string& path);
 Problem parse_sdpa(const std::string& text, const std::string& source_name = "<text>");
+
+// The size of a problem: m and the block structure.
+struct Shape {
+  int num_variables = 0;
+  std::vector<Block> blocks;
+};
+// An SDPA file's shape from its header alone: the file is read only as far as the block sizes
+// (a few lines of any file), with read_sdpa's errors for those lines.
+Shape read_sdpa_shape(const std::string& path);
 std::string format_sdpa(const Problem& problem);
 void write_sdpa(const Problem& problem, const std::string& path);  // atomic: temp + rename
 
@@ -201,7 +210,16 @@ struct Result {
 // is malformed; numerical trouble is reported in info.status, never thrown.
 Result solve(const Problem& problem, const Settings& settings = {}, std::ostream* log = nullptr);
 
-// The six DIMACS errors (Info::dimacs) of a candidate (x, Z, Y) for `problem`.
+// Whether solving a problem of this shape with these settings can call BLAS, LAPACK or METIS:
+// a PSD block of order 64 or more (its dense kernels), 200 variables or more (the Schur
+// complement factored by LAPACK or by CHOLMOD, whose supernodal factorization and ordering use
+// them), or CHOLMOD by request (LinearSolver::sparse).  Never in extended precision alone.  The
+// standalone trailercert-sdp, linked fully statically, hands such problems to the executable
+// that can load those libraries (docs/cli.md); the rest never touch them.
+bool may_use_system_libraries(const Shape& shape, const Settings& settings);
+
+// The six DIMACS errors (Info::dimacs) of a candidate (x, Z, Y) for `problem`.  An LP block's
+// matrices are read as the diagonal matrices they are (its λmin is its smallest diagonal entry).
 std::array<double, 6> dimacs_errors(const Problem& problem, const Eigen::VectorXd& x,
                                     const std::vector<Eigen::MatrixXd>& Z,
                                     const std::vector<Eigen::MatrixXd>& Y);
