@@ -115,6 +115,44 @@ if(TRAILERCERT_STATIC_SDP_TOOL AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT 
                           Threads::Threads ${CMAKE_DL_LIBS})
     target_link_options(trailercert-sdp PRIVATE -static-libstdc++ -static-libgcc LINKER:--as-needed)
     message(STATUS "trailercert-sdp: SuiteSparse, libgomp and libstdc++ linked statically")
+    # The static front end (trailercert-sdp/hand_over.hpp says why): `trailercert-sdp` linked
+    # fully statically, which solves the problems that never call BLAS, LAPACK or METIS and
+    # hands the others to the executable configured here, renamed `trailercert-sdp-full`.  Only
+    # with the lazy trampolines (the front end's own copy hands over instead of loading) and
+    # where the C library's archives make a static link possible.
+    option(TRAILERCERT_SDP_STATIC_FRONT "trailercert-sdp linked fully statically, handing problems that need BLAS, LAPACK or METIS to trailercert-sdp-full" ON)
+    if(TRAILERCERT_SDP_STATIC_FRONT AND TARGET trailercert_sdp_lazy_libraries)
+      include(CheckCXXSourceCompiles)
+      set(CMAKE_REQUIRED_LINK_OPTIONS -static)
+      check_cxx_source_compiles("#include <cstdio>\nint main() { std::puts(\"\"); }" TRAILERCERT_HAS_STATIC_LIBC)
+      unset(CMAKE_REQUIRED_LINK_OPTIONS)
+      if(TRAILERCERT_HAS_STATIC_LIBC)
+        set_target_properties(trailercert-sdp PROPERTIES OUTPUT_NAME trailercert-sdp-full)
+        add_library(trailercert_sdp_front_trampolines OBJECT trailercert-sdp/lazy_libraries.cpp)
+        target_compile_definitions(trailercert_sdp_front_trampolines PRIVATE TRAILERCERT_LAZY_HAND_OVER
+                                   TRAILERCERT_LAZY_BLAS="${blas_soname}" TRAILERCERT_LAZY_LAPACK="${lapack_soname}"
+                                   TRAILERCERT_LAZY_METIS="${metis_soname}")
+        trailercert_use_build_flags(trailercert_sdp_front_trampolines)
+        set_property(TARGET trailercert_sdp_front_trampolines PROPERTY INTERPROCEDURAL_OPTIMIZATION OFF)
+        add_executable(trailercert-sdp-front trailercert-sdp/main.cpp trailercert/sdp_commands.cpp
+                       trailercert-sdp/hand_over.cpp)
+        set_target_properties(trailercert-sdp-front PROPERTIES OUTPUT_NAME trailercert-sdp)
+        target_compile_definitions(trailercert-sdp-front PRIVATE TRAILERCERT_VERSION="${PROJECT_VERSION}"
+                                   TRAILERCERT_SDP_STATIC_FRONT TRAILERCERT_SDP_FULL_NAME="$<TARGET_FILE_NAME:trailercert-sdp>")
+        trailercert_use_build_flags(trailercert-sdp-front)
+        # The solver's archive itself, not its target: the target's link interface names the
+        # shared CHOLMOD, BLAS and LAPACK, which a static link cannot take.
+        target_include_directories(trailercert-sdp-front PRIVATE $<TARGET_PROPERTY:trailercert_sdp,INTERFACE_INCLUDE_DIRECTORIES>)
+        target_link_libraries(trailercert-sdp-front PRIVATE $<TARGET_FILE:trailercert_sdp> Eigen3::Eigen CLI11::CLI11
+                              nlohmann_json::nlohmann_json ${static_archives} trailercert_sdp_front_trampolines
+                              "${gomp_archive}" Threads::Threads)
+        add_dependencies(trailercert-sdp-front trailercert_sdp)
+        target_link_options(trailercert-sdp-front PRIVATE -static)
+        install(TARGETS trailercert-sdp-front RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+        set_property(GLOBAL PROPERTY TRAILERCERT_SDP_FRONT ON)  # tests/cli checks it
+        message(STATUS "trailercert-sdp: a static front end; problems that need BLAS, LAPACK or METIS go to trailercert-sdp-full")
+      endif()
+    endif()
     # A position-dependent executable: no relocation of its own image at start-up and fewer
     # copied pages, 0.25–0.35 ms off every run on the benchmark machine (truss1: 2.80 → 2.50 ms
     # whole process, hinf1 5.95 → 5.60).  What it gives up is ASLR for the executable's own
@@ -142,13 +180,18 @@ if(TRAILERCERT_STATIC_SDP_TOOL AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT 
         set(hot_sections "${CMAKE_CURRENT_SOURCE_DIR}/trailercert-sdp/hot-sections.txt")
         # The project's own code (the lazy trampolines only where they are built); BLAS and
         # LAPACK, when linked as usual, are imported targets and compiled elsewhere.
-        foreach(target trailercert_sdp trailercert_sdp_extended trailercert-sdp trailercert_sdp_lazy_libraries)
+        foreach(target trailercert_sdp trailercert_sdp_extended trailercert-sdp trailercert_sdp_lazy_libraries
+                       trailercert-sdp-front trailercert_sdp_front_trampolines)
           if(TARGET ${target})
             target_compile_options(${target} PRIVATE -ffunction-sections)
           endif()
         endforeach()
-        target_link_options(trailercert-sdp PRIVATE -fuse-ld=gold "LINKER:--section-ordering-file=${hot_sections}")
-        set_property(TARGET trailercert-sdp APPEND PROPERTY LINK_DEPENDS "${hot_sections}")
+        foreach(target trailercert-sdp trailercert-sdp-front)
+          if(TARGET ${target})
+            target_link_options(${target} PRIVATE -fuse-ld=gold "LINKER:--section-ordering-file=${hot_sections}")
+            set_property(TARGET ${target} APPEND PROPERTY LINK_DEPENDS "${hot_sections}")
+          endif()
+        endforeach()
         set_property(GLOBAL PROPERTY TRAILERCERT_SDP_TOOL_HOT_SECTIONS "${hot_sections}")  # tests/cli checks the layout
         message(STATUS "trailercert-sdp: code laid out by ${hot_sections}")
       else()

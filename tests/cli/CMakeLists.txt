@@ -3,6 +3,17 @@ trailercert_add_test(test_cli
   LIBS nlohmann_json::nlohmann_json
   LABELS "cli;fast")
 add_dependencies(test_cli trailercert trailercert-check trailercert-sdp)
+# `trailercert-sdp` is the static front end where it is built (tools/CMakeLists.txt,
+# TRAILERCERT_SDP_STATIC_FRONT), and the target trailercert-sdp then the full executable it
+# hands over to, trailercert-sdp-full.
+get_property(sdp_front GLOBAL PROPERTY TRAILERCERT_SDP_FRONT)
+if(sdp_front)
+  add_dependencies(test_cli trailercert-sdp-front)
+  set(sdp_cli "$<TARGET_FILE:trailercert-sdp-front>")
+  target_compile_definitions(test_cli PRIVATE TRAILERCERT_SDP_FULL_CLI="$<TARGET_FILE:trailercert-sdp>")
+else()
+  set(sdp_cli "$<TARGET_FILE:trailercert-sdp>")
+endif()
 trailercert_add_test(test_cli_certify
   SOURCES test_cli_certify.cpp
   LIBS nlohmann_json::nlohmann_json
@@ -13,7 +24,7 @@ target_compile_definitions(test_cli_certify PRIVATE TRAILERCERT_CLI="$<TARGET_FI
 target_compile_definitions(test_cli PRIVATE
   TRAILERCERT_CLI="$<TARGET_FILE:trailercert>"
   TRAILERCERT_CHECK_CLI="$<TARGET_FILE:trailercert-check>"
-  TRAILERCERT_SDP_CLI="$<TARGET_FILE:trailercert-sdp>"
+  TRAILERCERT_SDP_CLI="${sdp_cli}"
   TRAILERCERT_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/certificates/examples"
   TRAILERCERT_VEHICLES_DIR="${PROJECT_SOURCE_DIR}/models/vehicles")
 
@@ -46,6 +57,20 @@ if(sdp_tool_hot_sections)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_code_layout.py $<TARGET_FILE:trailercert-sdp>
             ${sdp_tool_hot_sections})
   set_tests_properties(SdpExecutable.LaysOutItsCodeByTheHotSectionList PROPERTIES LABELS "fast;cli")
+endif()
+# The static front end: no program interpreter, so nothing for the dynamic loader to do; its code
+# laid out as the full executable's.
+if(sdp_front AND CMAKE_READELF)
+  add_test(NAME SdpExecutable.FrontEndIsStatic
+    COMMAND sh -c "[ -x \"$2\" ] || exit 1; LC_ALL=C \"$1\" -lW \"$2\" | grep -q INTERP && exit 1; exit 0" sh ${CMAKE_READELF}
+            $<TARGET_FILE:trailercert-sdp-front>)
+  set_tests_properties(SdpExecutable.FrontEndIsStatic PROPERTIES LABELS "fast;cli")
+  if(sdp_tool_hot_sections)
+    add_test(NAME SdpExecutable.FrontEndLaysOutItsCodeByTheHotSectionList
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_code_layout.py $<TARGET_FILE:trailercert-sdp-front>
+              ${sdp_tool_hot_sections})
+    set_tests_properties(SdpExecutable.FrontEndLaysOutItsCodeByTheHotSectionList PROPERTIES LABELS "fast;cli")
+  endif()
 endif()
 # BLAS, LAPACK and METIS bound lazily (tools/trailercert-sdp/lazy_libraries.cpp): none of them
 # loaded at start-up, and the trampolines, linked as in the tool, forward to the real routines.

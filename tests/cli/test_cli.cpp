@@ -176,6 +176,92 @@ fs::path write_file(const std::string& name, const std::string& text) {
 }
 }  // namespace
 
+#ifdef TRAILERCERT_SDP_FULL_CLI
+namespace {
+// The JSON result without its timings: the same solve in two executables gives the same.
+nlohmann::json untimed(const std::string& out) {
+  nlohmann::json j = nlohmann::json::parse(out);
+  j.erase("seconds");
+  j.erase("phase_seconds");
+  return j;
+}
+// min x s.t. x·I − diag(1, 2, …, n)/n ⪰ 0: x = λmax = 1, one PSD block of order n.
+fs::path eigenvalue_problem(int n) {
+  std::ostringstream text;
+  text << "1\n1\n" << n << "\n1.0\n";
+  for (int i = 1; i <= n; ++i) text << "0 1 " << i << ' ' << i << ' ' << double(i) / n << "\n1 1 " << i << ' ' << i << " 1.0\n";
+  const fs::path p = scratch() / ("eigenvalue" + std::to_string(n) + ".dat-s");
+  std::ofstream(p) << text.str();
+  return p;
+}
+}  // namespace
+
+// The static trailercert-sdp (tools/trailercert-sdp/hand_over.hpp) solves what needs no BLAS,
+// LAPACK or METIS itself, hands the rest to trailercert-sdp-full with the same arguments, and
+// its result is the full executable's.
+TEST(Cli, SdpStaticFrontEndHandsOverWhatNeedsBlas) {
+  const std::string front = TRAILERCERT_SDP_CLI, full = TRAILERCERT_SDP_FULL_CLI;
+  const fs::path small = eigenvalue_problem(8), large = eigenvalue_problem(64);
+  CliRun own = run(small.string() + " --json --verbose", front);
+  ASSERT_EQ(own.code, 0) << own.err;
+  EXPECT_EQ(own.err.find("handing over"), std::string::npos) << own.err;
+  EXPECT_NEAR(nlohmann::json::parse(own.out)["primal_objective"].get<double>(), 1.0, 1e-7);
+  EXPECT_EQ(untimed(own.out), untimed(run(small.string() + " --json", full).out));
+  // A block of order 64 reaches BLAS: handed over on reading the header, with --verbose saying so.
+  CliRun handed = run(large.string() + " --json --verbose", front);
+  ASSERT_EQ(handed.code, 0) << handed.err;
+  EXPECT_NE(handed.err.find("this problem may call BLAS, LAPACK or METIS: handing over to"), std::string::npos)
+      << handed.err;
+  const nlohmann::json expected = untimed(run(large.string() + " --json", full).out);
+  EXPECT_EQ(untimed(handed.out), expected);
+  EXPECT_NEAR(expected["primal_objective"].get<double>(), 1.0, 1e-7);
+  EXPECT_EQ(run(large.string() + " --json", front).err, "");  // silent without --verbose
+  // Forced by the settings: CHOLMOD on request, even for the small problem; never in extended
+  // precision alone.
+  CliRun sparse = run(small.string() + " --json --verbose --linear-solver sparse", front);
+  EXPECT_NE(sparse.err.find("handing over"), std::string::npos) << sparse.err;
+  CliRun extended = run(large.string() + " --json --verbose --precision extended", front);
+  EXPECT_EQ(extended.code, 0) << extended.err;
+  EXPECT_EQ(extended.err.find("handing over"), std::string::npos) << extended.err;
+  EXPECT_EQ(untimed(extended.out), untimed(run(large.string() + " --json --precision extended", full).out));
+  // The trampolines' own hand-over, at the solver's first BLAS call, when the header check is
+  // left out: the solve starts again in the full executable, with the same result.
+  CliRun trampoline = run(large.string() + " --json", "TRAILERCERT_SDP_FRONT_SOLVE_ALL=1 " + front);
+  ASSERT_EQ(trampoline.code, 0) << trampoline.err;
+  EXPECT_NE(trampoline.err.find("which this static executable cannot load: handing over to"), std::string::npos)
+      << trampoline.err;
+  EXPECT_EQ(untimed(trampoline.out), expected);
+  // Just below the thresholds (a block of order 63, 199 variables), solved by the front end
+  // with the trampolines armed: the solver calls none of the libraries there.
+  std::ostringstream many;
+  many << "199\n1\n-199\n";
+  for (int i = 0; i < 199; ++i) many << "1.0 ";
+  many << "\n";
+  for (int i = 1; i <= 199; ++i) many << "0 1 " << i << ' ' << i << " 1.0\n" << i << " 1 " << i << ' ' << i << " 1.0\n";
+  const fs::path variables = scratch() / "variables199.dat-s";
+  std::ofstream(variables) << many.str();
+  for (const fs::path& below : {eigenvalue_problem(63), variables}) {
+    CliRun armed = run(below.string() + " --json", "TRAILERCERT_SDP_FRONT_SOLVE_ALL=1 " + front);
+    EXPECT_EQ(armed.code, 0) << below << armed.err;
+    EXPECT_EQ(armed.err, "") << below;
+  }
+  // A pipe cannot be read twice: the full executable reads it whole.
+  const fs::path piped = scratch() / "piped.json";
+  const std::string pipe = "cat " + small.string() + " | " + front + " /dev/stdin --json > " + piped.string();
+  ASSERT_EQ(std::system(pipe.c_str()), 0);
+  EXPECT_NEAR(nlohmann::json::parse(slurp(piped))["primal_objective"].get<double>(), 1.0, 1e-7);
+  // Without the full executable beside it: the reason, and the loader's exit code for a missing library.
+  const fs::path alone = scratch() / "alone";
+  fs::create_directories(alone);
+  fs::copy_file(front, alone / "trailercert-sdp", fs::copy_options::overwrite_existing);
+  CliRun missing = run(large.string() + " --json", (alone / "trailercert-sdp").string());
+  EXPECT_EQ(missing.code, 127);
+  EXPECT_NE(missing.err.find("cannot be run"), std::string::npos) << missing.err;
+  EXPECT_TRUE(missing.out.empty());
+  EXPECT_EQ(run(small.string() + " --json", (alone / "trailercert-sdp").string()).code, 0);
+}
+#endif
+
 namespace {
 // `trailercert sdp solve` and the standalone `trailercert-sdp` are one command: every SDP test
 // runs both.

@@ -32,12 +32,22 @@
 #error "tools/CMakeLists.txt defines the sonames TRAILERCERT_LAZY_BLAS, TRAILERCERT_LAZY_LAPACK, TRAILERCERT_LAZY_METIS"
 #endif
 
+#ifdef TRAILERCERT_LAZY_HAND_OVER
+// In the static front end (hand_over.hpp) no library is ever opened: the first call of a
+// routine hands the whole run over to the full executable.
+extern "C" [[noreturn]] void trailercert_sdp_hand_over(const char* routine);
+#endif
+
 namespace {
 
 using P = void*;
 
 // The function `symbol` of the library `soname`, loading the library on first use.
 void* resolve(const char* soname, const char* symbol) {
+#ifdef TRAILERCERT_LAZY_HAND_OVER
+  static_cast<void>(soname);
+  trailercert_sdp_hand_over(symbol);
+#endif
   // dlopen counts references: a second call for the same soname returns the same handle.
   // RTLD_LAZY, as an ordinary link binds: OpenBLAS's own calls are bound when first made, not
   // all at its loading (0.3–0.4 ms less to open it on the benchmark machine, median of 40).

@@ -5,12 +5,18 @@
 #include "../trailercert/allocator_policy.hpp"
 #include "../trailercert/sdp_cli.hpp"
 #include "../trailercert/standalone_main.hpp"
+#ifdef TRAILERCERT_SDP_STATIC_FRONT
+#include "hand_over.hpp"
+#endif
 
 #ifndef TRAILERCERT_VERSION
 #define TRAILERCERT_VERSION "unknown"
 #endif
 
 int main(int argc, char** argv) {
+#ifdef TRAILERCERT_SDP_STATIC_FRONT
+  trailercert::cli::remember_command_line(argc, argv);
+#endif
   trailercert::cli::keep_freed_memory();
   return trailercert::cli::run_standalone(
       "trailercert-sdp: solve a semidefinite program in SDPA sparse format (docs/sdp.md)",

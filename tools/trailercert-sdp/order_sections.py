@@ -87,7 +87,11 @@ def main():
     ap.add_argument("--out", default=os.path.join(here, "hot-sections.txt"))
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
     args = ap.parse_args()
-    exe = os.path.join(args.build, "tools", "trailercert-sdp")
+    # The full executable where the static front end hands large problems to it (hand_over.hpp):
+    # it solves every file itself, and both are laid out by the same list.
+    exe = os.path.join(args.build, "tools", "trailercert-sdp-full")
+    if not os.access(exe, os.X_OK):
+        exe = os.path.join(args.build, "tools", "trailercert-sdp")
     for tool in ("valgrind", "nm"):
         if not shutil.which(tool):
             sys.exit(f"order_sections: {tool} is not installed")

@@ -11,6 +11,11 @@
 
 #include "allocator_policy.hpp"
 #include "cli.hpp"
+#ifdef TRAILERCERT_SDP_STATIC_FRONT
+#include <cstdlib>
+
+#include "../trailercert-sdp/hand_over.hpp"
+#endif
 #include "sdp_cli.hpp"
 #include "trailercert/sdp.hpp"
 
@@ -87,6 +92,25 @@ int run_sdp_solve(const SdpSolveOptions& o) {
     std::cerr << "error: <command line>: " << option << " = " << value << ": " << why << '\n';
     return kBadInput;
   }
+#ifdef TRAILERCERT_SDP_STATIC_FRONT
+  // The static trailercert-sdp solves only what needs no BLAS, LAPACK or METIS
+  // (tools/trailercert-sdp/hand_over.hpp), read from the file's header; a header it cannot
+  // read is the parse's to report.  A pipe or device cannot be read twice: the full executable
+  // takes it whole.  TRAILERCERT_SDP_FRONT_SOLVE_ALL (tests/cli) leaves the hand-over to the
+  // trampolines.
+  if (!std::getenv("TRAILERCERT_SDP_FRONT_SOLVE_ALL")) {
+    std::error_code status_unknown;
+    const auto status = std::filesystem::status(o.file, status_unknown);
+    if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+      hand_over("not a regular file", o.verbose);
+    bool needs_libraries = false;
+    try {
+      needs_libraries = sdp::may_use_system_libraries(sdp::read_sdpa_shape(o.file), settings);
+    } catch (const sdp::FormatError&) {
+    }
+    if (needs_libraries) hand_over("this problem may call BLAS, LAPACK or METIS", o.verbose);
+  }
+#endif
   sdp::Problem problem;
   // The parse holds the text and the entries: about four times the file (error: no hint; the
   // reader reports it).

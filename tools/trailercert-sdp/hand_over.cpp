@@ -1,0 +1,58 @@
+// The static front end's hand-over to trailercert-sdp-full (hand_over.hpp).
+#include "hand_over.hpp"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#ifndef TRAILERCERT_SDP_FULL_NAME
+#error "tools/CMakeLists.txt defines TRAILERCERT_SDP_FULL_NAME, the full executable's file name"
+#endif
+
+namespace trailercert::cli {
+
+namespace {
+std::vector<char*> command_line;  // argv, null-terminated
+}  // namespace
+
+void remember_command_line(int argc, char** argv) { command_line.assign(argv, argv + argc + 1); }
+
+void hand_over(const char* reason, bool say_why) {
+  // The full executable sits next to this one (the build tree and the installed bin/ alike);
+  // without /proc, it is looked up on PATH.
+  std::string self(4096, '\0');
+  const ssize_t length = readlink("/proc/self/exe", self.data(), self.size());
+  std::string full = TRAILERCERT_SDP_FULL_NAME;
+  const bool beside = length > 0 && static_cast<std::size_t>(length) < self.size();
+  if (beside) {
+    self.resize(static_cast<std::size_t>(length));
+    full = self.substr(0, self.rfind('/') + 1) + TRAILERCERT_SDP_FULL_NAME;
+  }
+  if (say_why) std::cerr << "trailercert-sdp: " << reason << ": handing over to " << full << '\n';
+  std::cout.flush();
+  std::cerr.flush();
+  std::fflush(nullptr);
+  std::vector<char*> argv = command_line;
+  if (argv.size() < 2) argv = {nullptr, nullptr};
+  argv[0] = full.data();
+  if (beside) execv(full.c_str(), argv.data());
+  else execvp(full.c_str(), argv.data());
+  const int error = errno;
+  std::fprintf(stderr, "trailercert-sdp: %s, and %s cannot be run: %s\n", reason, full.c_str(), std::strerror(error));
+  std::_Exit(127);
+}
+
+}  // namespace trailercert::cli
+
+// For the trampolines of lazy_libraries.cpp built with TRAILERCERT_LAZY_HAND_OVER: a BLAS,
+// LAPACK or METIS routine called in the static front end.
+extern "C" [[noreturn]] void trailercert_sdp_hand_over(const char* routine) {
+  const std::string reason = std::string("the solver called ") + routine + ", which this static executable cannot load";
+  trailercert::cli::hand_over(reason.c_str(), true);
+}

@@ -1,0 +1,28 @@
+// The static front end of trailercert-sdp (tools/CMakeLists.txt, TRAILERCERT_SDP_STATIC_FRONT).
+//
+// Why: a fully static executable starts in about 0.65 ms less than one that the dynamic loader
+// has to link against libc and libm, and holds about 1.2 MiB less resident (truss1, the
+// benchmark machine: 2.57 → 1.92 ms, 3.3 → 2.2 MiB), which is a fifth to a third of a small
+// problem's whole run. But a static executable cannot load BLAS, LAPACK or METIS safely: glibc
+// gives a library opened there a second libc, and OpenBLAS's threads then crash the process.
+// So the static trailercert-sdp solves the problems that never call those libraries and hands
+// every other one, before reading more than its header, to trailercert-sdp-full, the same
+// command linked as before (the libraries opened on first use, lazy_libraries.cpp), by exec
+// with the same arguments. Which problems those are is the solver's to say
+// (sdp::may_use_system_libraries). If the solver called one of them anyway, the front end's
+// trampolines hand over at that call instead (lazy_libraries.cpp, TRAILERCERT_LAZY_HAND_OVER):
+// the solve starts again in the full executable, nothing having been written to stdout.
+#pragma once
+
+namespace trailercert::cli {
+
+// Keeps the command line for hand_over (main calls it first).
+void remember_command_line(int argc, char** argv);
+
+// Replaces the process by trailercert-sdp-full with the remembered command line; `reason` is
+// written to stderr first when `say_why`. Does not return: when the full executable cannot be
+// run, the reason goes to stderr and the process ends with 127 (docs/cli.md), as for a library
+// that cannot be loaded.
+[[noreturn]] void hand_over(const char* reason, bool say_why);
+
+}  // namespace trailercert::cli
