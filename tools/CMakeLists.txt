@@ -124,7 +124,10 @@ if(TRAILERCERT_STATIC_SDP_TOOL AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT 
     if(TRAILERCERT_SDP_STATIC_FRONT AND TARGET trailercert_sdp_lazy_libraries)
       include(CheckCXXSourceCompiles)
       set(CMAKE_REQUIRED_LINK_OPTIONS -static)
-      check_cxx_source_compiles("#include <cstdio>\nint main() { std::puts(\"\"); }" TRAILERCERT_HAS_STATIC_LIBC)
+      set(CMAKE_REQUIRED_LIBRARIES Threads::Threads)
+      check_cxx_source_compiles("#include <iostream>\n#include <thread>\nint main() { std::thread t([] { std::cout << 1; }); t.join(); }"
+                                TRAILERCERT_HAS_STATIC_LIBC)
+      unset(CMAKE_REQUIRED_LIBRARIES)
       unset(CMAKE_REQUIRED_LINK_OPTIONS)
       if(TRAILERCERT_HAS_STATIC_LIBC)
         set_target_properties(trailercert-sdp PROPERTIES OUTPUT_NAME trailercert-sdp-full)

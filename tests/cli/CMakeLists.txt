@@ -1,7 +1,8 @@
 trailercert_add_test(test_cli
   SOURCES test_cli.cpp
   LIBS nlohmann_json::nlohmann_json
-  LABELS "cli;fast")
+  LABELS "cli;fast"
+  ENVIRONMENT OPENBLAS_NUM_THREADS=1)  # its threads' start and end cost seconds on a busy machine
 add_dependencies(test_cli trailercert trailercert-check trailercert-sdp)
 # `trailercert-sdp` is the static front end where it is built (tools/CMakeLists.txt,
 # TRAILERCERT_SDP_STATIC_FRONT), and the target trailercert-sdp then the full executable it
@@ -10,7 +11,8 @@ get_property(sdp_front GLOBAL PROPERTY TRAILERCERT_SDP_FRONT)
 if(sdp_front)
   add_dependencies(test_cli trailercert-sdp-front)
   set(sdp_cli "$<TARGET_FILE:trailercert-sdp-front>")
-  target_compile_definitions(test_cli PRIVATE TRAILERCERT_SDP_FULL_CLI="$<TARGET_FILE:trailercert-sdp>")
+  target_compile_definitions(test_cli PRIVATE TRAILERCERT_SDP_FULL_CLI="$<TARGET_FILE:trailercert-sdp>"
+                             TRAILERCERT_SDPLIB_DIR="${TRAILERCERT_SHARED_DIR}/data/sdplib")
 else()
   set(sdp_cli "$<TARGET_FILE:trailercert-sdp>")
 endif()
@@ -62,7 +64,7 @@ endif()
 # laid out as the full executable's.
 if(sdp_front AND CMAKE_READELF)
   add_test(NAME SdpExecutable.FrontEndIsStatic
-    COMMAND sh -c "[ -x \"$2\" ] || exit 1; LC_ALL=C \"$1\" -lW \"$2\" | grep -q INTERP && exit 1; exit 0" sh ${CMAKE_READELF}
+    COMMAND sh -c "[ -x \"$2\" ] || exit 1; h=$(LC_ALL=C \"$1\" -lW \"$2\") || exit 1; echo \"$h\" | grep -q 'Program Headers' || exit 1; echo \"$h\" | grep -q INTERP && exit 1; exit 0" sh ${CMAKE_READELF}
             $<TARGET_FILE:trailercert-sdp-front>)
   set_tests_properties(SdpExecutable.FrontEndIsStatic PROPERTIES LABELS "fast;cli")
   if(sdp_tool_hot_sections)

@@ -216,13 +216,13 @@ TEST(Cli, SdpStaticFrontEndHandsOverWhatNeedsBlas) {
   EXPECT_EQ(untimed(handed.out), expected);
   EXPECT_NEAR(expected["primal_objective"].get<double>(), 1.0, 1e-7);
   EXPECT_EQ(run(large.string() + " --json", front).err, "");  // silent without --verbose
-  // Forced by the settings: CHOLMOD on request, even for the small problem; never in extended
-  // precision alone.
+  // Forced by the settings: CHOLMOD on request, even for the small problem.  In extended
+  // precision alone a large block still counts (its λmin in the DIMACS evaluation).
   CliRun sparse = run(small.string() + " --json --verbose --linear-solver sparse", front);
   EXPECT_NE(sparse.err.find("handing over"), std::string::npos) << sparse.err;
   CliRun extended = run(large.string() + " --json --verbose --precision extended", front);
   EXPECT_EQ(extended.code, 0) << extended.err;
-  EXPECT_EQ(extended.err.find("handing over"), std::string::npos) << extended.err;
+  EXPECT_NE(extended.err.find("handing over"), std::string::npos) << extended.err;
   EXPECT_EQ(untimed(extended.out), untimed(run(large.string() + " --json --precision extended", full).out));
   // The trampolines' own hand-over, at the solver's first BLAS call, when the header check is
   // left out: the solve starts again in the full executable, with the same result.
@@ -231,19 +231,41 @@ TEST(Cli, SdpStaticFrontEndHandsOverWhatNeedsBlas) {
   EXPECT_NE(trampoline.err.find("which this static executable cannot load: handing over to"), std::string::npos)
       << trampoline.err;
   EXPECT_EQ(untimed(trampoline.out), expected);
-  // Just below the thresholds (a block of order 63, 199 variables), solved by the front end
-  // with the trampolines armed: the solver calls none of the libraries there.
-  std::ostringstream many;
-  many << "199\n1\n-199\n";
-  for (int i = 0; i < 199; ++i) many << "1.0 ";
-  many << "\n";
-  for (int i = 1; i <= 199; ++i) many << "0 1 " << i << ' ' << i << " 1.0\n" << i << " 1 " << i << ' ' << i << " 1.0\n";
-  const fs::path variables = scratch() / "variables199.dat-s";
-  std::ofstream(variables) << many.str();
-  for (const fs::path& below : {eigenvalue_problem(63), variables}) {
-    CliRun armed = run(below.string() + " --json", "TRAILERCERT_SDP_FRONT_SOLVE_ALL=1 " + front);
+  // Just below the thresholds (a block of order 63, 199 variables; 300 variables in extended
+  // precision), and a facially reduced problem, solved by the front end with the trampolines
+  // armed: the solver calls none of the libraries there.
+  auto lp_variables = [](int n) {  // min Σ xᵢ s.t. xᵢ ≥ 1, an LP block of n
+    std::ostringstream text;
+    text << n << "\n1\n" << -n << "\n";
+    for (int i = 0; i < n; ++i) text << "1.0 ";
+    text << "\n";
+    for (int i = 1; i <= n; ++i) text << "0 1 " << i << ' ' << i << " 1.0\n" << i << " 1 " << i << ' ' << i << " 1.0\n";
+    const fs::path p = scratch() / ("variables" + std::to_string(n) + ".dat-s");
+    std::ofstream(p) << text.str();
+    return p.string();
+  };
+  const fs::path face = write_file("face-armed.dat-s", "2\n1\n2\n0.0 1.0\n0 1 1 1 1.0\n0 1 2 2 -1.0\n1 1 1 1 1.0\n2 1 1 1 1.0\n2 1 2 2 1.0\n");
+  for (const std::string& below : {eigenvalue_problem(63).string(), lp_variables(199), lp_variables(300) + " --precision extended",
+                                   face.string(), face.string() + " --precision extended"}) {
+    CliRun armed = run(below + " --json", "TRAILERCERT_SDP_FRONT_SOLVE_ALL=1 " + front);
     EXPECT_EQ(armed.code, 0) << below << armed.err;
     EXPECT_EQ(armed.err, "") << below;
+  }
+  // Every SDPLIB file (when the folder is there) that the front end keeps: no library call when armed.
+  if (fs::is_directory(TRAILERCERT_SDPLIB_DIR)) {
+    int kept = 0;
+    for (const auto& entry : fs::directory_iterator(TRAILERCERT_SDPLIB_DIR)) {
+      if (entry.path().extension() != ".dat-s") continue;
+      // One iteration is enough to see whether the front end hands the file over (on its header).
+      // (OpenBLAS on one thread: its threads' start and end cost seconds on a busy machine.)
+      if (run(entry.path().string() + " --json --verbose --max-iter 1", "OPENBLAS_NUM_THREADS=1 " + front)
+              .err.find("handing over") != std::string::npos)
+        continue;
+      ++kept;
+      CliRun armed = run(entry.path().string() + " --json", "TRAILERCERT_SDP_FRONT_SOLVE_ALL=1 " + front);
+      EXPECT_EQ(armed.err.find("handing over"), std::string::npos) << entry.path() << armed.err;
+    }
+    EXPECT_GT(kept, 0);
   }
   // A pipe cannot be read twice: the full executable reads it whole.
   const fs::path piped = scratch() / "piped.json";

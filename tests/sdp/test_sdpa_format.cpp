@@ -221,10 +221,20 @@ TEST(SdpaFormat, ShapeFromTheHeaderAlone) {
       EXPECT_STREQ(e.what(), full.what());
     }
   }
-  // The entries are not read: a bad one does not matter to the shape.
+  // The entries are not read: a bad one does not matter to the shape, in a small file or past
+  // the first 64 KiB of a large one (whose header is read from that part alone).
   const auto bad_entry = write("bad-entry.dat-s", std::string(kSmall) + "x y z\n");
   EXPECT_EQ(read_sdpa_shape(bad_entry).num_variables, 2);
   EXPECT_THROW(read_sdpa(bad_entry), FormatError);
+  std::string large = kSmall;
+  while (large.size() < 100000) large += "1 2 2 2 0.5\n";  // repeats: an error for read_sdpa
+  const auto large_path = write("large.dat-s", large + "x y z\n");
+  EXPECT_EQ(read_sdpa_shape(large_path).blocks.size(), 2u);
+  EXPECT_THROW(read_sdpa(large_path), FormatError);
+  // CRLF line ends, comment lines, punctuation and no final line break.
+  const auto crlf = write("crlf.dat-s", "\"comment\"\r\n* more\r\n1\r\n2\r\n{3, (-2)}\r\n1.0\r\n1 1 1 1 1.0");
+  expect_same(crlf);
+  EXPECT_EQ(read_sdpa_shape(crlf).blocks[0].dim, 3);
   std::filesystem::remove_all(dir);
 }
 

@@ -701,9 +701,11 @@ TEST(SdpSolver, OnlyLargeShapesMayUseTheSystemLibraries) {
   Settings sparse;
   sparse.linear_solver = LinearSolver::sparse;
   EXPECT_TRUE(may_use_system_libraries({1, {{BlockKind::psd, 2}}}, sparse));
-  Settings extended;
+  Settings extended;  // a dense Schur complement on Eigen, a large block's λmin still by LAPACK
   extended.precision = Precision::extended;
-  EXPECT_FALSE(may_use_system_libraries({500, {{BlockKind::psd, 100}}}, extended));
+  extended.linear_solver = LinearSolver::sparse;
+  EXPECT_FALSE(may_use_system_libraries({500, {{BlockKind::psd, 63}}}, extended));
+  EXPECT_TRUE(may_use_system_libraries({500, {{BlockKind::psd, 64}}}, extended));
   Settings standard;
   standard.precision = Precision::standard;
   EXPECT_TRUE(may_use_system_libraries({500, {{BlockKind::psd, 100}}}, standard));

@@ -24,16 +24,23 @@ std::vector<char*> command_line;  // argv, null-terminated
 void remember_command_line(int argc, char** argv) { command_line.assign(argv, argv + argc + 1); }
 
 void hand_over(const char* reason, bool say_why) {
-  // The full executable sits next to this one (the build tree and the installed bin/ alike);
-  // without /proc, it is looked up on PATH.
+  // The full executable sits next to this one (the build tree and the installed bin/ alike):
+  // found by /proc/self/exe, else by argv[0] when that names a path, else on PATH.
   std::string self(4096, '\0');
   const ssize_t length = readlink("/proc/self/exe", self.data(), self.size());
-  std::string full = TRAILERCERT_SDP_FULL_NAME;
-  const bool beside = length > 0 && static_cast<std::size_t>(length) < self.size();
-  if (beside) {
-    self.resize(static_cast<std::size_t>(length));
-    full = self.substr(0, self.rfind('/') + 1) + TRAILERCERT_SDP_FULL_NAME;
+  if (length > 0 && static_cast<std::size_t>(length) < self.size()) self.resize(static_cast<std::size_t>(length));
+  else self = command_line.size() > 1 && std::strchr(command_line[0], '/') ? command_line[0] : "";
+  const bool beside = !self.empty();
+  std::string full = beside ? self.substr(0, self.rfind('/') + 1) + TRAILERCERT_SDP_FULL_NAME : TRAILERCERT_SDP_FULL_NAME;
+  // A process already handed over that would hand over again is the front end under the full
+  // executable's name (a broken installation): it stops instead of executing itself forever.
+  constexpr const char* kHandedOver = "TRAILERCERT_SDP_HANDED_OVER";
+  if (std::getenv(kHandedOver)) {
+    std::fprintf(stderr, "trailercert-sdp: %s, and %s is this static executable again, not the full one\n", reason,
+                 full.c_str());
+    std::_Exit(127);
   }
+  setenv(kHandedOver, "1", 1);
   if (say_why) std::cerr << "trailercert-sdp: " << reason << ": handing over to " << full << '\n';
   std::cout.flush();
   std::cerr.flush();

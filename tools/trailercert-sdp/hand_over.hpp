@@ -11,7 +11,8 @@
 // with the same arguments. Which problems those are is the solver's to say
 // (sdp::may_use_system_libraries). If the solver called one of them anyway, the front end's
 // trampolines hand over at that call instead (lazy_libraries.cpp, TRAILERCERT_LAZY_HAND_OVER):
-// the solve starts again in the full executable, nothing having been written to stdout.
+// the solve starts again in the full executable, nothing having been written to stdout; the
+// --verbose log up to that call is then written twice and --time-limit counts from the restart.
 #pragma once
 
 namespace trailercert::cli {

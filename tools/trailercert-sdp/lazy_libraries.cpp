@@ -21,7 +21,9 @@
 // A library that cannot be loaded ends the process with the dynamic loader's exit code for a
 // missing library, 127, and the reason on stderr, just as an ordinary link would have at start-up
 // (docs/cli.md).
+#ifndef TRAILERCERT_LAZY_HAND_OVER
 #include <dlfcn.h>
+#endif
 
 #include <cstddef>
 #include <cstdio>
@@ -47,7 +49,7 @@ void* resolve(const char* soname, const char* symbol) {
 #ifdef TRAILERCERT_LAZY_HAND_OVER
   static_cast<void>(soname);
   trailercert_sdp_hand_over(symbol);
-#endif
+#else
   // dlopen counts references: a second call for the same soname returns the same handle.
   // RTLD_LAZY, as an ordinary link binds: OpenBLAS's own calls are bound when first made, not
   // all at its loading (0.3–0.4 ms less to open it on the benchmark machine, median of 40).
@@ -60,6 +62,7 @@ void* resolve(const char* soname, const char* symbol) {
     std::_Exit(127);
   }
   return function;
+#endif
 }
 
 // Calls the Fortran routine `function` with `args` and then `Lengths` hidden character lengths

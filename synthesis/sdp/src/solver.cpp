@@ -1970,13 +1970,17 @@ Result solve_unreduced(const Problem& problem, const Settings& settings, std::os
 }  // namespace
 
 bool may_use_system_libraries(const Shape& shape, const Settings& settings) {
-  if (!detail::kSystemLibraries || settings.precision == Precision::extended) return false;
+  if (!detail::kSystemLibraries) return false;
+  // A large block's kernels, and in every precision its λmin in the double DIMACS evaluation
+  // (dimacs_errors, which the lifting of a facially reduced result calls).
+  if (std::any_of(shape.blocks.begin(), shape.blocks.end(),
+                  [](const Block& b) { return b.kind == BlockKind::psd && b.dim >= detail::kLapackOrder; }))
+    return true;
+  if (settings.precision == Precision::extended) return false;  // dense Schur complements on Eigen
   if (settings.linear_solver == LinearSolver::sparse) return true;
   // The dense Schur complement goes to LAPACK from kLapackSchurOrder rows, the automatic choice
   // considers CHOLMOD from kSparseSchurVariables (facial reduction only removes variables).
-  if (shape.num_variables >= std::min<Eigen::Index>(detail::kLapackSchurOrder, detail::kSparseSchurVariables)) return true;
-  return std::any_of(shape.blocks.begin(), shape.blocks.end(),
-                     [](const Block& b) { return b.kind == BlockKind::psd && b.dim >= detail::kLapackOrder; });
+  return shape.num_variables >= std::min<Eigen::Index>(detail::kLapackSchurOrder, detail::kSparseSchurVariables);
 }
 
 Result solve(const Problem& problem, const Settings& settings, std::ostream* log) {

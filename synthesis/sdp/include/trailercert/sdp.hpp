@@ -211,9 +211,10 @@ struct Result {
 Result solve(const Problem& problem, const Settings& settings = {}, std::ostream* log = nullptr);
 
 // Whether solving a problem of this shape with these settings can call BLAS, LAPACK or METIS:
-// a PSD block of order 64 or more (its dense kernels), 200 variables or more (the Schur
-// complement factored by LAPACK or by CHOLMOD, whose supernodal factorization and ordering use
-// them), or CHOLMOD by request (LinearSolver::sparse).  Never in extended precision alone.  The
+// a PSD block of order 64 or more (its dense kernels and eigenvalues, in any precision), and
+// except in extended precision alone 200 variables or more (the Schur complement factored by
+// LAPACK or by CHOLMOD, whose supernodal factorization and ordering use them) or CHOLMOD by
+// request (LinearSolver::sparse).  The
 // standalone trailercert-sdp, linked fully statically, hands such problems to the executable
 // that can load those libraries (docs/cli.md); the rest never touch them.
 bool may_use_system_libraries(const Shape& shape, const Settings& settings);
