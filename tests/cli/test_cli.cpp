@@ -281,6 +281,11 @@ TEST(Cli, SdpStaticFrontEndHandsOverWhatNeedsBlas) {
   EXPECT_NE(missing.err.find("cannot be run"), std::string::npos) << missing.err;
   EXPECT_TRUE(missing.out.empty());
   EXPECT_EQ(run(small.string() + " --json", (alone / "trailercert-sdp").string()).code, 0);
+  // The front end installed under the full executable's name too: it stops, not executing itself on.
+  fs::copy_file(front, alone / fs::path(full).filename(), fs::copy_options::overwrite_existing);
+  CliRun itself = run(large.string() + " --json", (alone / "trailercert-sdp").string());
+  EXPECT_EQ(itself.code, 127);
+  EXPECT_NE(itself.err.find("is this static executable again"), std::string::npos) << itself.err;
 }
 #endif
 
