@@ -138,17 +138,18 @@ if(TRAILERCERT_STATIC_SDP_TOOL AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT 
         trailercert_use_build_flags(trailercert_sdp_front_trampolines)
         set_property(TARGET trailercert_sdp_front_trampolines PROPERTY INTERPROCEDURAL_OPTIMIZATION OFF)
         add_executable(trailercert-sdp-front trailercert-sdp/main.cpp trailercert/sdp_commands.cpp
-                       trailercert-sdp/hand_over.cpp)
+                       trailercert-sdp/hand_over.cpp trailercert-sdp/cholmod_hand_over.cpp)
         set_target_properties(trailercert-sdp-front PROPERTIES OUTPUT_NAME trailercert-sdp)
         target_compile_definitions(trailercert-sdp-front PRIVATE TRAILERCERT_VERSION="${PROJECT_VERSION}"
                                    TRAILERCERT_SDP_STATIC_FRONT TRAILERCERT_SDP_FULL_NAME="$<TARGET_FILE_NAME:trailercert-sdp>")
         trailercert_use_build_flags(trailercert-sdp-front)
         # The solver's archive itself, not its target: the target's link interface names the
-        # shared CHOLMOD, BLAS and LAPACK, which a static link cannot take.
-        target_include_directories(trailercert-sdp-front PRIVATE $<TARGET_PROPERTY:trailercert_sdp,INTERFACE_INCLUDE_DIRECTORIES>)
+        # shared CHOLMOD, BLAS and LAPACK, which a static link cannot take.  CHOLMOD is replaced
+        # by hand-overs too (cholmod_hand_over.cpp), and with it the OpenMP runtime.
+        target_include_directories(trailercert-sdp-front PRIVATE $<TARGET_PROPERTY:trailercert_sdp,INTERFACE_INCLUDE_DIRECTORIES>
+                                   $<TARGET_PROPERTY:trailercert_deps::cholmod,INTERFACE_INCLUDE_DIRECTORIES>)
         target_link_libraries(trailercert-sdp-front PRIVATE $<TARGET_FILE:trailercert_sdp> Eigen3::Eigen CLI11::CLI11
-                              nlohmann_json::nlohmann_json ${static_archives} trailercert_sdp_front_trampolines
-                              "${gomp_archive}" Threads::Threads)
+                              nlohmann_json::nlohmann_json trailercert_sdp_front_trampolines Threads::Threads)
         add_dependencies(trailercert-sdp-front trailercert_sdp)
         target_link_options(trailercert-sdp-front PRIVATE -static)
         install(TARGETS trailercert-sdp-front RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -228,7 +228,8 @@ TEST(Cli, SdpStaticFrontEndHandsOverWhatNeedsBlas) {
   // left out: the solve starts again in the full executable, with the same result.
   CliRun trampoline = run(large.string() + " --json", "TRAILERCERT_SDP_FRONT_SOLVE_ALL=1 " + front);
   ASSERT_EQ(trampoline.code, 0) << trampoline.err;
-  EXPECT_NE(trampoline.err.find("which this static executable cannot load: handing over to"), std::string::npos)
+  EXPECT_NE(trampoline.err.find("the solver called d"), std::string::npos) << trampoline.err;
+  EXPECT_NE(trampoline.err.find("which this static executable leaves to the full one: handing over to"), std::string::npos)
       << trampoline.err;
   EXPECT_EQ(untimed(trampoline.out), expected);
   // Just below the thresholds (a block of order 63, 199 variables; 300 variables in extended
@@ -267,6 +268,11 @@ TEST(Cli, SdpStaticFrontEndHandsOverWhatNeedsBlas) {
     }
     EXPECT_GT(kept, 0);
   }
+  // CHOLMOD, left out of the front end, likewise.
+  CliRun cholmod = run(small.string() + " --json --linear-solver sparse", "TRAILERCERT_SDP_FRONT_SOLVE_ALL=1 " + front);
+  ASSERT_EQ(cholmod.code, 0) << cholmod.err;
+  EXPECT_NE(cholmod.err.find("the solver called cholmod_start"), std::string::npos) << cholmod.err;
+  EXPECT_EQ(untimed(cholmod.out), untimed(run(small.string() + " --json --linear-solver sparse", full).out));
   // A pipe cannot be read twice: the full executable reads it whole.
   const fs::path piped = scratch() / "piped.json";
   const std::string pipe = "cat " + small.string() + " | " + front + " /dev/stdin --json > " + piped.string();

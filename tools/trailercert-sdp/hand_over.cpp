@@ -57,9 +57,10 @@ void hand_over(const char* reason, bool say_why) {
 
 }  // namespace trailercert::cli
 
-// For the trampolines of lazy_libraries.cpp built with TRAILERCERT_LAZY_HAND_OVER: a BLAS,
-// LAPACK or METIS routine called in the static front end.
+// For the trampolines of lazy_libraries.cpp built with TRAILERCERT_LAZY_HAND_OVER and the
+// CHOLMOD of cholmod_hand_over.cpp: a BLAS, LAPACK, METIS or CHOLMOD routine called in the
+// static front end.
 extern "C" [[noreturn]] void trailercert_sdp_hand_over(const char* routine) {
-  const std::string reason = std::string("the solver called ") + routine + ", which this static executable cannot load";
+  const std::string reason = std::string("the solver called ") + routine + ", which this static executable leaves to the full one";
   trailercert::cli::hand_over(reason.c_str(), true);
 }

@@ -10,7 +10,8 @@
 // command linked as before (the libraries opened on first use, lazy_libraries.cpp), by exec
 // with the same arguments. Which problems those are is the solver's to say
 // (sdp::may_use_system_libraries). If the solver called one of them anyway, the front end's
-// trampolines hand over at that call instead (lazy_libraries.cpp, TRAILERCERT_LAZY_HAND_OVER):
+// trampolines hand over at that call instead (lazy_libraries.cpp, TRAILERCERT_LAZY_HAND_OVER),
+// and so do the CHOLMOD routines, which the front end does not contain (cholmod_hand_over.cpp):
 // the solve starts again in the full executable, nothing having been written to stdout; the
 // --verbose log up to that call is then written twice and --time-limit counts from the restart.
 #pragma once

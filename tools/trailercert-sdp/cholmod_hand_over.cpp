@@ -1,0 +1,29 @@
+// The static front end's CHOLMOD (hand_over.hpp): the ten routines the solver calls, each
+// handing the run over to trailercert-sdp-full. The solver factors a Schur complement by
+// CHOLMOD only from 200 variables on or when told to (--linear-solver sparse), and the front end
+// hands every such problem over before solving (sdp::may_use_system_libraries), so these are
+// never reached there; leaving CHOLMOD, its orderings and the OpenMP runtime out of the front
+// end saves their start-up (0.1 ms on truss1) and 0.5 MB of its executable. The declarations
+// come from cholmod.h itself, so that a changed signature fails to compile.
+#include <cholmod.h>
+
+extern "C" [[noreturn]] void trailercert_sdp_hand_over(const char* routine);
+
+extern "C" {
+int cholmod_start(cholmod_common*) { trailercert_sdp_hand_over("cholmod_start"); }
+int cholmod_finish(cholmod_common*) { trailercert_sdp_hand_over("cholmod_finish"); }
+cholmod_sparse* cholmod_allocate_sparse(size_t, size_t, size_t, int, int, int, int, cholmod_common*) {
+  trailercert_sdp_hand_over("cholmod_allocate_sparse");
+}
+cholmod_dense* cholmod_allocate_dense(size_t, size_t, size_t, int, cholmod_common*) {
+  trailercert_sdp_hand_over("cholmod_allocate_dense");
+}
+cholmod_factor* cholmod_analyze(cholmod_sparse*, cholmod_common*) { trailercert_sdp_hand_over("cholmod_analyze"); }
+int cholmod_factorize(cholmod_sparse*, cholmod_factor*, cholmod_common*) { trailercert_sdp_hand_over("cholmod_factorize"); }
+int cholmod_free_dense(cholmod_dense**, cholmod_common*) { trailercert_sdp_hand_over("cholmod_free_dense"); }
+int cholmod_free_factor(cholmod_factor**, cholmod_common*) { trailercert_sdp_hand_over("cholmod_free_factor"); }
+int cholmod_free_sparse(cholmod_sparse**, cholmod_common*) { trailercert_sdp_hand_over("cholmod_free_sparse"); }
+cholmod_dense* cholmod_solve(int, cholmod_factor*, cholmod_dense*, cholmod_common*) {
+  trailercert_sdp_hand_over("cholmod_solve");
+}
+}
