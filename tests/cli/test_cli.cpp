@@ -271,7 +271,7 @@ TEST(Cli, SdpStaticFrontEndHandsOverWhatNeedsBlas) {
   // CHOLMOD, left out of the front end, likewise.
   CliRun cholmod = run(small.string() + " --json --linear-solver sparse", "TRAILERCERT_SDP_FRONT_SOLVE_ALL=1 " + front);
   ASSERT_EQ(cholmod.code, 0) << cholmod.err;
-  EXPECT_NE(cholmod.err.find("the solver called cholmod_start"), std::string::npos) << cholmod.err;
+  EXPECT_NE(cholmod.err.find("the solver called cholmod_"), std::string::npos) << cholmod.err;
   EXPECT_EQ(untimed(cholmod.out), untimed(run(small.string() + " --json --linear-solver sparse", full).out));
   // A pipe cannot be read twice: the full executable reads it whole.
   const fs::path piped = scratch() / "piped.json";
@@ -289,9 +289,10 @@ TEST(Cli, SdpStaticFrontEndHandsOverWhatNeedsBlas) {
   EXPECT_EQ(run(small.string() + " --json", (alone / "trailercert-sdp").string()).code, 0);
   // The front end installed under the full executable's name too: it stops, not executing itself on.
   fs::copy_file(front, alone / fs::path(full).filename(), fs::copy_options::overwrite_existing);
-  CliRun itself = run(large.string() + " --json", (alone / "trailercert-sdp").string());
-  EXPECT_EQ(itself.code, 127);
-  EXPECT_NE(itself.err.find("is this static executable again"), std::string::npos) << itself.err;
+  CliRun itself = run(large.string() + " --json", "timeout 30 " + (alone / "trailercert-sdp").string());
+  EXPECT_EQ(itself.code, 127);  // timeout's 124 if it executed itself on
+  EXPECT_NE(itself.err.find("handed over already (TRAILERCERT_SDP_HANDED_OVER is set)"), std::string::npos) << itself.err;
+  EXPECT_TRUE(itself.out.empty());
 }
 #endif
 

@@ -1,6 +1,7 @@
 // The static front end's CHOLMOD (hand_over.hpp): the ten routines the solver calls, each
 // handing the run over to trailercert-sdp-full. The solver factors a Schur complement by
-// CHOLMOD only from 200 variables on or when told to (--linear-solver sparse), and the front end
+// CHOLMOD only in double precision, from 200 variables on or when told to (--linear-solver
+// sparse), and the front end
 // hands every such problem over before solving (sdp::may_use_system_libraries), so these are
 // never reached there; leaving CHOLMOD, its orderings and the OpenMP runtime out of the front
 // end saves their start-up (0.1 ms on truss1) and 0.5 MB of its executable. The declarations

@@ -34,13 +34,13 @@ void hand_over(const char* reason, bool say_why) {
   std::string full = beside ? self.substr(0, self.rfind('/') + 1) + TRAILERCERT_SDP_FULL_NAME : TRAILERCERT_SDP_FULL_NAME;
   // A process already handed over that would hand over again is the front end under the full
   // executable's name (a broken installation): it stops instead of executing itself forever.
-  constexpr const char* kHandedOver = "TRAILERCERT_SDP_HANDED_OVER";
-  if (std::getenv(kHandedOver)) {
-    std::fprintf(stderr, "trailercert-sdp: %s, and %s is this static executable again, not the full one\n", reason,
-                 full.c_str());
+  // (The full executable clears the variable at its start: nothing it runs inherits it.)
+  if (std::getenv(kHandedOverVariable)) {
+    std::fprintf(stderr, "trailercert-sdp: %s, but this process was handed over already (%s is set): %s is not the full executable\n",
+                 reason, kHandedOverVariable, full.c_str());
     std::_Exit(127);
   }
-  setenv(kHandedOver, "1", 1);
+  setenv(kHandedOverVariable, "1", 1);
   if (say_why) std::cerr << "trailercert-sdp: " << reason << ": handing over to " << full << '\n';
   std::cout.flush();
   std::cerr.flush();

@@ -1,9 +1,9 @@
 // The static front end of trailercert-sdp (tools/CMakeLists.txt, TRAILERCERT_SDP_STATIC_FRONT).
 //
-// Why: a fully static executable starts in about 0.65 ms less than one that the dynamic loader
-// has to link against libc and libm, and holds about 1.2 MiB less resident (truss1, the
-// benchmark machine: 2.57 → 1.92 ms, 3.3 → 2.2 MiB), which is a fifth to a third of a small
-// problem's whole run. But a static executable cannot load BLAS, LAPACK or METIS safely: glibc
+// Why: a fully static executable starts in about 0.5–0.8 ms less than one that the dynamic
+// loader has to link against libc and libm, and holds about 1.3 MiB less resident (truss1 on
+// the benchmark machine, best of 5: 2.8 → 2.4 ms, 3.4 → 2.2 MiB), which is a fifth to a third
+// of a small problem's whole run. But a static executable cannot load BLAS, LAPACK or METIS safely: glibc
 // gives a library opened there a second libc, and OpenBLAS's threads then crash the process.
 // So the static trailercert-sdp solves the problems that never call those libraries and hands
 // every other one, before reading more than its header, to trailercert-sdp-full, the same
@@ -17,6 +17,9 @@
 #pragma once
 
 namespace trailercert::cli {
+
+// Set by hand_over for the process it executes; the full executable unsets it at its start.
+inline constexpr const char* kHandedOverVariable = "TRAILERCERT_SDP_HANDED_OVER";
 
 // Keeps the command line for hand_over (main calls it first).
 void remember_command_line(int argc, char** argv);

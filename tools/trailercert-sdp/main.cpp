@@ -5,9 +5,9 @@
 #include "../trailercert/allocator_policy.hpp"
 #include "../trailercert/sdp_cli.hpp"
 #include "../trailercert/standalone_main.hpp"
-#ifdef TRAILERCERT_SDP_STATIC_FRONT
-#include "hand_over.hpp"
-#endif
+#include "hand_over.hpp"  // kHandedOverVariable; the rest in the static front end only
+
+#include <cstdlib>
 
 #ifndef TRAILERCERT_VERSION
 #define TRAILERCERT_VERSION "unknown"
@@ -16,6 +16,8 @@
 int main(int argc, char** argv) {
 #ifdef TRAILERCERT_SDP_STATIC_FRONT
   trailercert::cli::remember_command_line(argc, argv);
+#else
+  unsetenv(trailercert::cli::kHandedOverVariable);  // the hand-over ends here (hand_over.hpp)
 #endif
   trailercert::cli::keep_freed_memory();
   return trailercert::cli::run_standalone(
