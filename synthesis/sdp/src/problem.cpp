@@ -207,8 +207,8 @@ std::string read_file(const std::string& path) {
   return text;
 }
 
-// The header, as far as the block sizes: m, the number of blocks and their sizes into `shape`.
-// `next_number_token` then continues with the objective vector.  The sizes may span lines, so
+// The header, as far as the block sizes: m, the number of blocks and their sizes (read).
+// next_number_token then continues with the objective vector.  The numbers may span lines, so
 // the tokens of the line in progress are held in `pending` from `pending_pos` on.
 struct HeaderReader {
   explicit HeaderReader(SdpaLexer& lexer) : lex(lexer) {}
@@ -222,6 +222,10 @@ struct HeaderReader {
       if (!lex.next_line(pending, true)) lex.fail(lex.line(), std::string("truncated: ") + missing);
     }
     return pending[pending_pos++];
+  }
+  // The line of the last number must end with it (`why`: what a further number would be).
+  void end_of_line(const std::string& why) const {
+    if (pending_pos < pending.size()) lex.fail(pending[pending_pos].line, why);
   }
 
   Shape read() {
@@ -250,8 +254,7 @@ struct HeaderReader {
                              "; it must be nonzero (negative: an LP block) with |size| <= 1e6");
       shape.blocks.push_back({size > 0 ? BlockKind::psd : BlockKind::lp, static_cast<int>(std::labs(size))});
     }
-    if (pending_pos < pending.size())
-      lex.fail(pending[pending_pos].line, "more block sizes than the " + std::to_string(nblocks) + " declared");
+    end_of_line("more block sizes than the " + std::to_string(nblocks) + " declared");
     return shape;
   }
 };
@@ -268,16 +271,12 @@ Problem parse_sdpa(const std::string& text, const std::string& source_name) {
   const long m = problem.num_variables;
   const long nblocks = static_cast<long>(problem.blocks.size());
   std::vector<Token> line;
-  auto next_number_token = [&](const char* missing) { return header.next_number_token(missing); };
-  auto& pending = header.pending;
-  auto& pending_pos = header.pending_pos;
   // Read before allocating: a three-line file must not make the reader allocate for m = 1e8.
   std::vector<double> c;
   c.reserve(static_cast<std::size_t>(std::min<long>(m, 1 << 20)));
-  for (long i = 0; i < m; ++i) c.push_back(parse_real(lex, next_number_token("the objective vector c ends early"), "c entry"));
+  for (long i = 0; i < m; ++i) c.push_back(parse_real(lex, header.next_number_token("the objective vector c ends early"), "c entry"));
   problem.c = Eigen::Map<const Eigen::VectorXd>(c.data(), static_cast<Eigen::Index>(c.size()));
-  if (pending_pos < pending.size())
-    lex.fail(pending[pending_pos].line, "the objective vector c has more than m = " + std::to_string(m) + " entries");
+  header.end_of_line("the objective vector c has more than m = " + std::to_string(m) + " entries");
 
   // Entries: "matrix block row col value", one per line: at most one per line left, and one
   // per 10 characters (the shortest entry line, "1 1 1 1 1\n"), whichever is fewer.
