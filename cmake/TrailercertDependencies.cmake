@@ -32,6 +32,12 @@ trailercert_require(NLopt_FOUND "NLopt with its C++ interface (global optimizati
 # The SDP solver's large blocks (OpenBLAS through Debian's alternatives when libopenblas0 is
 # installed, the reference BLAS otherwise).
 set(BLA_SIZEOF_INTEGER 4)  # dense_lapack.cpp declares the Fortran interfaces with 32-bit int
+# libblas.so and liblapack.so, whichever implementation Debian's alternatives select at run time:
+# FindBLAS would otherwise take libopenblas.so, which libopenblas-serial-dev (bootstrap, for the
+# static front end of trailercert-sdp) also installs, and so one OpenBLAS build for every run.
+if(NOT DEFINED BLA_VENDOR)
+  set(BLA_VENDOR Generic)
+endif()
 find_package(LAPACK QUIET)
 trailercert_require(LAPACK_FOUND "BLAS and LAPACK" liblapack-dev)
 if(NOT TARGET BLAS::BLAS)

@@ -131,12 +131,40 @@ if(TRAILERCERT_STATIC_SDP_TOOL AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT 
       unset(CMAKE_REQUIRED_LINK_OPTIONS)
       if(TRAILERCERT_HAS_STATIC_LIBC)
         set_target_properties(trailercert-sdp PROPERTIES OUTPUT_NAME trailercert-sdp-full)
-        add_library(trailercert_sdp_front_trampolines OBJECT trailercert-sdp/lazy_libraries.cpp)
-        target_compile_definitions(trailercert_sdp_front_trampolines PRIVATE TRAILERCERT_LAZY_HAND_OVER
-                                   TRAILERCERT_LAZY_BLAS="${blas_soname}" TRAILERCERT_LAZY_LAPACK="${lapack_soname}"
-                                   TRAILERCERT_LAZY_METIS="${metis_soname}")
-        trailercert_use_build_flags(trailercert_sdp_front_trampolines)
-        set_property(TARGET trailercert_sdp_front_trampolines PROPERTY INTERPROCEDURAL_OPTIMIZATION OFF)
+        # BLAS and LAPACK inside the front end: a single-threaded OpenBLAS archive (Debian's
+        # libopenblas-serial-dev), linked statically, costs next to nothing at start-up, where
+        # opening the shared OpenBLAS costs about 3 ms (its 14 000 symbolic relocations,
+        # libgfortran and libquadmath) and the hand-over's second start 1–2 ms more: every
+        # problem but CHOLMOD's then stays in the front end.  Single-threaded: a threaded
+        # OpenBLAS starts its threads in its constructor, in every run, and its sums depend on
+        # the thread count.  Its Fortran LAPACK needs one routine of GCC's Fortran runtime,
+        # which fortran_runtime.cpp defines (and says why not libgfortran.a).
+        option(TRAILERCERT_SDP_FRONT_BLAS "The static trailercert-sdp with a single-threaded OpenBLAS archive linked in (TRAILERCERT_SERIAL_OPENBLAS_ARCHIVE)" ON)
+        set(front_blas "")
+        if(TRAILERCERT_SDP_FRONT_BLAS)
+          find_library(TRAILERCERT_SERIAL_OPENBLAS_ARCHIVE NAMES libopenblas.a
+                       PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/openblas-serial NO_DEFAULT_PATH)
+          if(TRAILERCERT_SERIAL_OPENBLAS_ARCHIVE)
+            # The routines the solver calls, linked statically with the runtime routine alone.
+            file(READ trailercert-sdp/fortran_runtime.cpp fortran_runtime)
+            set(CMAKE_REQUIRED_LINK_OPTIONS -static)
+            set(CMAKE_REQUIRED_LIBRARIES "${TRAILERCERT_SERIAL_OPENBLAS_ARCHIVE}" Threads::Threads)
+            check_cxx_source_compiles("${fortran_runtime}
+extern \"C\" void dsyevd_(const char*, const char*, const int*, double*, const int*, double*, double*, const int*, int*, const int*, int*);
+extern \"C\" void dgemm_(const char*, const char*, const int*, const int*, const int*, const double*, const double*, const int*, const double*, const int*, const double*, double*, const int*);
+extern \"C\" void dpotri_(const char*, const int*, double*, const int*, int*);
+int main(int argc, char**) { if (argc > 5) { dsyevd_(0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0); dgemm_(0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0); dpotri_(0, 0, 0, 0, 0); } }"
+                                      TRAILERCERT_HAS_STATIC_SERIAL_OPENBLAS)
+            unset(CMAKE_REQUIRED_LIBRARIES)
+            unset(CMAKE_REQUIRED_LINK_OPTIONS)
+            if(TRAILERCERT_HAS_STATIC_SERIAL_OPENBLAS)
+              set(front_blas "${TRAILERCERT_SERIAL_OPENBLAS_ARCHIVE}")
+            endif()
+          endif()
+          if(NOT front_blas)
+            message(STATUS "trailercert-sdp: no single-threaded OpenBLAS archive (libopenblas-serial-dev) that links statically; the front end hands problems that need BLAS or LAPACK over")
+          endif()
+        endif()
         add_executable(trailercert-sdp-front trailercert-sdp/main.cpp trailercert/sdp_commands.cpp
                        trailercert-sdp/hand_over.cpp trailercert-sdp/cholmod_hand_over.cpp)
         set_target_properties(trailercert-sdp-front PROPERTIES OUTPUT_NAME trailercert-sdp)
@@ -145,16 +173,32 @@ if(TRAILERCERT_STATIC_SDP_TOOL AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT 
         trailercert_use_build_flags(trailercert-sdp-front)
         # The solver's archive itself, not its target: the target's link interface names the
         # shared CHOLMOD, BLAS and LAPACK, which a static link cannot take.  CHOLMOD is replaced
-        # by hand-overs too (cholmod_hand_over.cpp), and with it the OpenMP runtime.
+        # by hand-overs (cholmod_hand_over.cpp), and with it METIS and the OpenMP runtime.
         target_include_directories(trailercert-sdp-front PRIVATE $<TARGET_PROPERTY:trailercert_sdp,INTERFACE_INCLUDE_DIRECTORIES>
                                    $<TARGET_PROPERTY:trailercert_deps::cholmod,INTERFACE_INCLUDE_DIRECTORIES>)
         target_link_libraries(trailercert-sdp-front PRIVATE $<TARGET_FILE:trailercert_sdp> Eigen3::Eigen CLI11::CLI11
-                              nlohmann_json::nlohmann_json trailercert_sdp_front_trampolines Threads::Threads)
+                              nlohmann_json::nlohmann_json Threads::Threads)
+        if(front_blas)
+          target_compile_definitions(trailercert-sdp-front PRIVATE TRAILERCERT_SDP_FRONT_BLAS)
+          target_sources(trailercert-sdp-front PRIVATE trailercert-sdp/fortran_runtime.cpp)
+          target_link_libraries(trailercert-sdp-front PRIVATE ${front_blas})
+          set_property(GLOBAL PROPERTY TRAILERCERT_SDP_FRONT_BLAS ON)  # tests/cli checks it
+          message(STATUS "trailercert-sdp: a static front end with ${TRAILERCERT_SERIAL_OPENBLAS_ARCHIVE}; problems that need CHOLMOD go to trailercert-sdp-full")
+        else()
+          # The trampolines, built to hand over at their first call.
+          add_library(trailercert_sdp_front_trampolines OBJECT trailercert-sdp/lazy_libraries.cpp)
+          target_compile_definitions(trailercert_sdp_front_trampolines PRIVATE TRAILERCERT_LAZY_HAND_OVER
+                                     TRAILERCERT_LAZY_BLAS="${blas_soname}" TRAILERCERT_LAZY_LAPACK="${lapack_soname}"
+                                     TRAILERCERT_LAZY_METIS="${metis_soname}")
+          trailercert_use_build_flags(trailercert_sdp_front_trampolines)
+          set_property(TARGET trailercert_sdp_front_trampolines PROPERTY INTERPROCEDURAL_OPTIMIZATION OFF)
+          target_link_libraries(trailercert-sdp-front PRIVATE trailercert_sdp_front_trampolines)
+          message(STATUS "trailercert-sdp: a static front end; problems that need BLAS, LAPACK or METIS go to trailercert-sdp-full")
+        endif()
         add_dependencies(trailercert-sdp-front trailercert_sdp)
         target_link_options(trailercert-sdp-front PRIVATE -static)
         install(TARGETS trailercert-sdp-front RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
         set_property(GLOBAL PROPERTY TRAILERCERT_SDP_FRONT ON)  # tests/cli checks it
-        message(STATUS "trailercert-sdp: a static front end; problems that need BLAS, LAPACK or METIS go to trailercert-sdp-full")
       endif()
     endif()
     # A position-dependent executable: no relocation of its own image at start-up and fewer

@@ -9,6 +9,7 @@ PACKAGES=(
   libeigen3-dev                                  # dense linear algebra, autodiff
   libsuitesparse-dev                             # CHOLMOD sparse Cholesky (SDP solver)
   liblapack-dev libblas-dev                      # the SDP solver's large blocks (OpenBLAS at run time)
+  libopenblas-serial-dev                         # OpenBLAS archive linked into the static trailercert-sdp
   libnlopt-cxx-dev                               # global optimization (LDI bounds)
   coinor-libipopt-dev                            # nonlinear programming (motion primitives)
   libcgal-dev libgmp-dev libmpfr-dev             # exact geometry and rationals (checker)
@@ -16,7 +17,7 @@ PACKAGES=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev  # YAML in, JSON out, command line
   libgtest-dev libgmock-dev libbenchmark-dev     # tests and benchmarks
   clang libclang-rt-14-dev                       # libFuzzer target of the certificate checker
-  coinor-csdp sdpa libopenblas0 python3 time     # SDP peers and the benchmark driver
+  coinor-csdp sdpa libopenblas0 libopenblas0-pthread python3 time  # SDP peers (threaded OpenBLAS, as before) and the benchmark driver
   python3-jsonschema                             # the certificate schema test
 )
 

@@ -13,6 +13,14 @@ if(sdp_front)
   set(sdp_cli "$<TARGET_FILE:trailercert-sdp-front>")
   target_compile_definitions(test_cli PRIVATE TRAILERCERT_SDP_FULL_CLI="$<TARGET_FILE:trailercert-sdp>"
                              TRAILERCERT_SDPLIB_DIR="${TRAILERCERT_SHARED_DIR}/data/sdplib")
+  get_property(sdp_front_blas GLOBAL PROPERTY TRAILERCERT_SDP_FRONT_BLAS)
+  if(sdp_front_blas)  # OpenBLAS linked into the front end (TRAILERCERT_SDP_FRONT_BLAS)
+    target_compile_definitions(test_cli PRIVATE TRAILERCERT_SDP_FRONT_BLAS)
+    # and with it the one Fortran runtime routine its LAPACK calls
+    trailercert_add_test(test_fortran_runtime
+      SOURCES test_fortran_runtime.cpp ${PROJECT_SOURCE_DIR}/tools/trailercert-sdp/fortran_runtime.cpp
+      LABELS "cli;fast")
+  endif()
 else()
   set(sdp_cli "$<TARGET_FILE:trailercert-sdp>")
 endif()

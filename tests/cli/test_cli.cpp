@@ -196,6 +196,86 @@ fs::path eigenvalue_problem(int n) {
 }
 }  // namespace
 
+#ifdef TRAILERCERT_SDP_FRONT_BLAS
+// The static trailercert-sdp with OpenBLAS linked in (tools/CMakeLists.txt,
+// TRAILERCERT_SDP_FRONT_BLAS) solves every problem itself but those that factor their Schur
+// complement by CHOLMOD, which it hands to trailercert-sdp-full with the same arguments; its
+// result is the full executable's.
+TEST(Cli, SdpStaticFrontEndHandsOverWhatNeedsCholmod) {
+  const std::string front = TRAILERCERT_SDP_CLI, full = TRAILERCERT_SDP_FULL_CLI;
+  // Blocks below and at the order from which the solver calls BLAS and LAPACK (64), in both
+  // precisions: solved by the front end, as by the full executable.
+  for (const std::string& args : {eigenvalue_problem(8).string(), eigenvalue_problem(64).string(),
+                                  eigenvalue_problem(64).string() + " --precision extended"}) {
+    CliRun own = run(args + " --json --verbose", front);
+    ASSERT_EQ(own.code, 0) << args << own.err;
+    EXPECT_EQ(own.err.find("handing over"), std::string::npos) << args << own.err;
+    const nlohmann::json expected = untimed(run(args + " --json", full).out);
+    EXPECT_EQ(untimed(own.out), expected) << args;
+    EXPECT_NEAR(expected["primal_objective"].get<double>(), 1.0, 1e-7) << args;
+  }
+  // CHOLMOD on request: handed over before the file is read, with --verbose saying so, silent
+  // without.  In extended precision alone there is no CHOLMOD: the front end solves it.
+  const fs::path small = eigenvalue_problem(8);
+  CliRun sparse = run(small.string() + " --json --verbose --linear-solver sparse", front);
+  ASSERT_EQ(sparse.code, 0) << sparse.err;
+  EXPECT_NE(sparse.err.find("this problem asks for CHOLMOD: handing over to"), std::string::npos) << sparse.err;
+  const nlohmann::json sparse_expected = untimed(run(small.string() + " --json --linear-solver sparse", full).out);
+  EXPECT_EQ(sparse_expected["schur_complement"], "sparse");
+  EXPECT_EQ(untimed(sparse.out), sparse_expected);
+  EXPECT_EQ(run(small.string() + " --json --linear-solver sparse", front).err, "");
+  CliRun sparse_extended = run(small.string() + " --json --verbose --linear-solver sparse --precision extended", front);
+  EXPECT_EQ(sparse_extended.code, 0) << sparse_extended.err;
+  EXPECT_EQ(sparse_extended.err.find("handing over"), std::string::npos) << sparse_extended.err;
+  // The automatic choice of CHOLMOD (250 variables, a diagonal Schur complement): the first
+  // CHOLMOD call hands over, and the solve starts again in the full executable.
+  std::ostringstream lp;  // min Σ xᵢ s.t. xᵢ ≥ 1, an LP block of 250
+  lp << "250\n1\n-250\n";
+  for (int i = 0; i < 250; ++i) lp << "1.0 ";
+  lp << "\n";
+  for (int i = 1; i <= 250; ++i) lp << "0 1 " << i << ' ' << i << " 1.0\n" << i << " 1 " << i << ' ' << i << " 1.0\n";
+  const fs::path diagonal = write_file("diagonal250.dat-s", lp.str());
+  CliRun chosen = run(diagonal.string() + " --json", front);
+  ASSERT_EQ(chosen.code, 0) << chosen.err;
+  EXPECT_NE(chosen.err.find("the solver called cholmod_"), std::string::npos) << chosen.err;
+  const nlohmann::json chosen_expected = untimed(run(diagonal.string() + " --json", full).out);
+  EXPECT_EQ(chosen_expected["schur_complement"], "sparse");
+  EXPECT_EQ(untimed(chosen.out), chosen_expected);
+  // Every SDPLIB file (when the folder is there): none handed over, each result the full
+  // executable's (OpenBLAS on one thread in both: the single-threaded archive's sums).
+  if (fs::is_directory(TRAILERCERT_SDPLIB_DIR)) {
+    int files = 0;
+    for (const auto& entry : fs::directory_iterator(TRAILERCERT_SDPLIB_DIR)) {
+      if (entry.path().extension() != ".dat-s") continue;
+      ++files;
+      CliRun own = run(entry.path().string() + " --json --verbose", front);
+      EXPECT_EQ(own.err.find("handing over"), std::string::npos) << entry.path() << own.err;
+      EXPECT_EQ(untimed(own.out), untimed(run(entry.path().string() + " --json", full).out)) << entry.path();
+    }
+    EXPECT_GT(files, 0);
+  }
+  // A pipe cannot be read twice: the full executable reads it whole.
+  const fs::path piped = scratch() / "piped.json";
+  const std::string pipe = "cat " + small.string() + " | " + front + " /dev/stdin --json > " + piped.string();
+  ASSERT_EQ(std::system(pipe.c_str()), 0);
+  EXPECT_NEAR(nlohmann::json::parse(slurp(piped))["primal_objective"].get<double>(), 1.0, 1e-7);
+  // Without the full executable beside it: the reason, and the loader's exit code for a missing library.
+  const fs::path alone = scratch() / "alone";
+  fs::create_directories(alone);
+  fs::copy_file(front, alone / "trailercert-sdp", fs::copy_options::overwrite_existing);
+  CliRun missing = run(small.string() + " --json --linear-solver sparse", (alone / "trailercert-sdp").string());
+  EXPECT_EQ(missing.code, 127);
+  EXPECT_NE(missing.err.find("cannot be run"), std::string::npos) << missing.err;
+  EXPECT_TRUE(missing.out.empty());
+  EXPECT_EQ(run(eigenvalue_problem(64).string() + " --json", (alone / "trailercert-sdp").string()).code, 0);
+  // The front end installed under the full executable's name too: it stops, not executing itself on.
+  fs::copy_file(front, alone / fs::path(full).filename(), fs::copy_options::overwrite_existing);
+  CliRun itself = run(small.string() + " --json --linear-solver sparse", "timeout 30 " + (alone / "trailercert-sdp").string());
+  EXPECT_EQ(itself.code, 127);  // timeout's 124 if it executed itself on
+  EXPECT_NE(itself.err.find("handed over already (TRAILERCERT_SDP_HANDED_OVER is set)"), std::string::npos) << itself.err;
+  EXPECT_TRUE(itself.out.empty());
+}
+#else
 // The static trailercert-sdp (tools/trailercert-sdp/hand_over.hpp) solves what needs no BLAS,
 // LAPACK or METIS itself, hands the rest to trailercert-sdp-full with the same arguments, and
 // its result is the full executable's.
@@ -294,6 +374,7 @@ TEST(Cli, SdpStaticFrontEndHandsOverWhatNeedsBlas) {
   EXPECT_NE(itself.err.find("handed over already (TRAILERCERT_SDP_HANDED_OVER is set)"), std::string::npos) << itself.err;
   EXPECT_TRUE(itself.out.empty());
 }
+#endif  // TRAILERCERT_SDP_FRONT_BLAS
 #endif
 
 namespace {

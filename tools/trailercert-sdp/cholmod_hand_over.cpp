@@ -1,11 +1,14 @@
 // The static front end's CHOLMOD (hand_over.hpp): the ten routines the solver calls, each
 // handing the run over to trailercert-sdp-full. The solver factors a Schur complement by
-// CHOLMOD only in double precision, from 200 variables on or when told to (--linear-solver
-// sparse), and the front end
-// hands every such problem over before solving (sdp::may_use_system_libraries), so these are
-// never reached there; leaving CHOLMOD, its orderings and the OpenMP runtime out of the front
-// end saves their start-up (0.1 ms on truss1) and 0.5 MB of its executable. The declarations
-// come from cholmod.h itself, so that a changed signature fails to compile.
+// CHOLMOD only in double precision, when told to (--linear-solver sparse), or from 200
+// variables on when the Schur complement's pattern is sparse enough. The front end hands a
+// request over before solving; without OpenBLAS linked in, it hands over every problem of 200
+// variables or more too (sdp::may_use_system_libraries), and these are never reached; with
+// it, the automatic choice reaches cholmod_start while the solver is set up, before its first
+// iteration, and the run goes on in the full executable from there. Leaving CHOLMOD, its
+// orderings and the OpenMP runtime out of the front end saves their start-up (0.1 ms on
+// truss1) and 0.5 MB of its executable. The declarations come from cholmod.h itself, so that
+// a changed signature fails to compile.
 #include <cholmod.h>
 
 extern "C" [[noreturn]] void trailercert_sdp_hand_over(const char* routine);

@@ -93,22 +93,31 @@ int run_sdp_solve(const SdpSolveOptions& o) {
     return kBadInput;
   }
 #ifdef TRAILERCERT_SDP_STATIC_FRONT
-  // The static trailercert-sdp solves only what needs no BLAS, LAPACK or METIS
-  // (tools/trailercert-sdp/hand_over.hpp), read from the file's header; a header it cannot
-  // read is the parse's to report.  A pipe or device cannot be read twice: the full executable
-  // takes it whole.  TRAILERCERT_SDP_FRONT_SOLVE_ALL (tests/cli) leaves the hand-over to the
-  // trampolines.
+  // The static trailercert-sdp (tools/trailercert-sdp/hand_over.hpp) hands over what it cannot
+  // solve itself.  A pipe or device cannot be read twice: the full executable takes it whole.
+  // TRAILERCERT_SDP_FRONT_SOLVE_ALL (tests/cli) leaves the hand-over to the routines that the
+  // front end lacks, at their first call.
   if (!std::getenv("TRAILERCERT_SDP_FRONT_SOLVE_ALL")) {
     std::error_code status_unknown;
     const auto status = std::filesystem::status(o.file, status_unknown);
     if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
       hand_over("not a regular file", o.verbose);
+#ifdef TRAILERCERT_SDP_FRONT_BLAS
+    // BLAS and LAPACK are linked in; only CHOLMOD is not.  Requested, it is known before the
+    // file is read (an extended-precision solve alone has no CHOLMOD).  The automatic choice of
+    // a sparse Schur complement is made after the parse: its first CHOLMOD call hands over then.
+    if (settings.linear_solver == sdp::LinearSolver::sparse && settings.precision != sdp::Precision::extended)
+      hand_over("this problem asks for CHOLMOD", o.verbose);
+#else
+    // Only what needs no BLAS, LAPACK or METIS, read from the file's header; a header it
+    // cannot read is the parse's to report.
     bool needs_libraries = false;
     try {
       needs_libraries = sdp::may_use_system_libraries(sdp::read_sdpa_shape(o.file), settings);
     } catch (const sdp::FormatError&) {
     }
     if (needs_libraries) hand_over("this problem may call BLAS, LAPACK or METIS", o.verbose);
+#endif
   }
 #endif
   sdp::Problem problem;
