@@ -1,8 +1,10 @@
 // Lazy binding of BLAS, LAPACK and METIS for the standalone solver (tools/CMakeLists.txt).
 //
-// Why: most SDP files solve in a millisecond or two, and loading OpenBLAS costs more than that.
-// Its constructor detects the CPU and sets up its buffers: about 7.5 ms and 3.7 MiB resident on
-// the 2-core benchmark machine, METIS another 0.5 ms and 0.5 MiB. Yet only large problems call
+// Why: most SDP files solve in a millisecond or two, and loading OpenBLAS costs more than that:
+// about 3 ms and 3.7 MiB resident on the 2-core benchmark machine (2026-12-22: a dlopen of
+// libblas.so.3 alone takes 3.2–3.4 ms, spent on its 14 000 symbolic relocations and on
+// libgfortran and libquadmath, not in its constructor, which costs nothing measurable in a
+// static link), METIS another 0.3–0.5 ms and 0.5 MiB. Yet only large problems call
 // them: blocks of order ≥ 64 and dense Schur complements of ≥ 200 rows (dense_lapack.hpp), and
 // CHOLMOD's supernodal factorization and METIS ordering. So trailercert-sdp does not name
 // these libraries at all. It defines, instead, every BLAS, LAPACK and METIS function that the
