@@ -35,7 +35,7 @@ set(BLA_SIZEOF_INTEGER 4)  # dense_lapack.cpp declares the Fortran interfaces wi
 # libblas.so and liblapack.so, whichever implementation Debian's alternatives select at run time:
 # FindBLAS would otherwise take libopenblas.so, which libopenblas-serial-dev (bootstrap, for the
 # static front end of trailercert-sdp) also installs, and so one OpenBLAS build for every run.
-if(NOT DEFINED BLA_VENDOR)
+if(NOT DEFINED BLA_VENDOR AND NOT DEFINED ENV{BLA_VENDOR})
   set(BLA_VENDOR Generic)
 endif()
 find_package(LAPACK QUIET)

@@ -116,11 +116,12 @@ if(TRAILERCERT_STATIC_SDP_TOOL AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT 
     target_link_options(trailercert-sdp PRIVATE -static-libstdc++ -static-libgcc LINKER:--as-needed)
     message(STATUS "trailercert-sdp: SuiteSparse, libgomp and libstdc++ linked statically")
     # The static front end (trailercert-sdp/hand_over.hpp says why): `trailercert-sdp` linked
-    # fully statically, which solves the problems that never call BLAS, LAPACK or METIS and
-    # hands the others to the executable configured here, renamed `trailercert-sdp-full`.  Only
-    # with the lazy trampolines (the front end's own copy hands over instead of loading) and
-    # where the C library's archives make a static link possible.
-    option(TRAILERCERT_SDP_STATIC_FRONT "trailercert-sdp linked fully statically, handing problems that need BLAS, LAPACK or METIS to trailercert-sdp-full" ON)
+    # fully statically, which hands what it cannot solve itself to the executable configured
+    # here, renamed `trailercert-sdp-full`: the problems that need CHOLMOD with OpenBLAS linked
+    # in (TRAILERCERT_SDP_FRONT_BLAS below), else those that can call BLAS, LAPACK or METIS.
+    # Only with the lazy trampolines (the front end's own copy hands over instead of loading)
+    # and where the C library's archives make a static link possible.
+    option(TRAILERCERT_SDP_STATIC_FRONT "trailercert-sdp linked fully statically, handing the problems it cannot solve to trailercert-sdp-full" ON)
     if(TRAILERCERT_SDP_STATIC_FRONT AND TARGET trailercert_sdp_lazy_libraries)
       include(CheckCXXSourceCompiles)
       set(CMAKE_REQUIRED_LINK_OPTIONS -static)
@@ -145,15 +146,24 @@ if(TRAILERCERT_STATIC_SDP_TOOL AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT 
           find_library(TRAILERCERT_SERIAL_OPENBLAS_ARCHIVE NAMES libopenblas.a
                        PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/openblas-serial NO_DEFAULT_PATH)
           if(TRAILERCERT_SERIAL_OPENBLAS_ARCHIVE)
-            # The routines the solver calls, linked statically with the runtime routine alone.
+            # Every routine the solver calls (dense_lapack.cpp), linked statically with the
+            # runtime routine alone; checked again when the archive or that file changes.
             file(READ trailercert-sdp/fortran_runtime.cpp fortran_runtime)
+            string(SHA256 checked "${TRAILERCERT_SERIAL_OPENBLAS_ARCHIVE}${fortran_runtime}")
+            if(NOT checked STREQUAL "${TRAILERCERT_SERIAL_OPENBLAS_CHECKED}")
+              unset(TRAILERCERT_HAS_STATIC_SERIAL_OPENBLAS CACHE)
+              set(TRAILERCERT_SERIAL_OPENBLAS_CHECKED "${checked}" CACHE INTERNAL "what TRAILERCERT_HAS_STATIC_SERIAL_OPENBLAS was checked with")
+            endif()
+            set(routines dgemm_ dsyrk_ dsyr2k_ dtrmm_ dtrsv_ dsymv_ dtrsm_ dpotrf_ dpotri_ dsyevd_)
+            set(declarations "")
+            set(calls "")
+            foreach(routine ${routines})
+              string(APPEND declarations "extern \"C\" void ${routine}();\n")
+              string(APPEND calls " ${routine}();")
+            endforeach()
             set(CMAKE_REQUIRED_LINK_OPTIONS -static)
             set(CMAKE_REQUIRED_LIBRARIES "${TRAILERCERT_SERIAL_OPENBLAS_ARCHIVE}" Threads::Threads)
-            check_cxx_source_compiles("${fortran_runtime}
-extern \"C\" void dsyevd_(const char*, const char*, const int*, double*, const int*, double*, double*, const int*, int*, const int*, int*);
-extern \"C\" void dgemm_(const char*, const char*, const int*, const int*, const int*, const double*, const double*, const int*, const double*, const int*, const double*, double*, const int*);
-extern \"C\" void dpotri_(const char*, const int*, double*, const int*, int*);
-int main(int argc, char**) { if (argc > 5) { dsyevd_(0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0); dgemm_(0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0); dpotri_(0, 0, 0, 0, 0); } }"
+            check_cxx_source_compiles("${fortran_runtime}\n${declarations}int main(int argc, char**) { if (argc > 5) {${calls} } }"
                                       TRAILERCERT_HAS_STATIC_SERIAL_OPENBLAS)
             unset(CMAKE_REQUIRED_LIBRARIES)
             unset(CMAKE_REQUIRED_LINK_OPTIONS)

@@ -17,7 +17,10 @@ PACKAGES=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev  # YAML in, JSON out, command line
   libgtest-dev libgmock-dev libbenchmark-dev     # tests and benchmarks
   clang libclang-rt-14-dev                       # libFuzzer target of the certificate checker
-  coinor-csdp sdpa libopenblas0 libopenblas0-pthread python3 time  # SDP peers (threaded OpenBLAS, as before) and the benchmark driver
+  # SDP peers and the benchmark driver; libopenblas0-pthread named, or libopenblas0's
+  # "pthread | openmp | serial" would be met by the serial build that libopenblas-serial-dev
+  # brings, and every run would become single-threaded.
+  coinor-csdp sdpa libopenblas0 libopenblas0-pthread python3 time
   python3-jsonschema                             # the certificate schema test
 )
 

@@ -16,6 +16,25 @@ if(sdp_front)
   get_property(sdp_front_blas GLOBAL PROPERTY TRAILERCERT_SDP_FRONT_BLAS)
   if(sdp_front_blas)  # OpenBLAS linked into the front end (TRAILERCERT_SDP_FRONT_BLAS)
     target_compile_definitions(test_cli PRIVATE TRAILERCERT_SDP_FRONT_BLAS)
+    # The front end's results are bit for bit the full executable's where the BLAS the latter
+    # loads (libblas.so.3 beside the BLAS found, through Debian's alternatives) is an OpenBLAS of
+    # the archive's release (libopenblasp-r0.3.21.so against libopenblas-r0.3.21.a).
+    list(GET BLAS_LIBRARIES 0 blas_library)
+    get_filename_component(blas_directory "${blas_library}" DIRECTORY)
+    get_filename_component(runtime_blas "${blas_directory}/libblas.so.3" REALPATH)
+    get_filename_component(runtime_directory "${runtime_blas}" DIRECTORY)
+    get_filename_component(runtime_openblas "${runtime_directory}/libopenblas.so.0" REALPATH)
+    get_filename_component(archive_openblas "${TRAILERCERT_SERIAL_OPENBLAS_ARCHIVE}" REALPATH)
+    get_filename_component(runtime_name "${runtime_openblas}" NAME)
+    get_filename_component(archive_name "${archive_openblas}" NAME)
+    set(release_pattern "^libopenblas[a-z]*-(r[0-9][0-9.]*)\\.(so|a)$")
+    if(EXISTS "${runtime_openblas}" AND runtime_name MATCHES "${release_pattern}")
+      set(runtime_release "${CMAKE_MATCH_1}")
+      if(archive_name MATCHES "${release_pattern}" AND CMAKE_MATCH_1 STREQUAL runtime_release)
+        target_compile_definitions(test_cli PRIVATE TRAILERCERT_SDP_FRONT_SAME_BLAS)
+        message(STATUS "tests/cli: the front end's OpenBLAS is the full executable's (${runtime_release})")
+      endif()
+    endif()
     # and with it the one Fortran runtime routine its LAPACK calls
     trailercert_add_test(test_fortran_runtime
       SOURCES test_fortran_runtime.cpp ${PROJECT_SOURCE_DIR}/tools/trailercert-sdp/fortran_runtime.cpp

@@ -196,7 +196,53 @@ fs::path eigenvalue_problem(int n) {
 }
 }  // namespace
 
+namespace {
+// What either build of the front end does with its installation: a pipe (`piped`, a problem with
+// optimum 1) goes to the full executable, which reads it whole; without the full executable
+// beside it, a problem that is handed over (`handed`, arguments) ends with the reason and the
+// loader's exit code for a missing library while one it keeps (`kept`) is solved; installed
+// under the full executable's name too, it stops instead of executing itself on.
+void expect_sound_installation(const std::string& front, const std::string& full, const fs::path& piped,
+                               const std::string& handed, const std::string& kept) {
+  const fs::path result = scratch() / "piped.json";
+  const std::string pipe = "cat " + piped.string() + " | " + front + " /dev/stdin --json > " + result.string();
+  ASSERT_EQ(std::system(pipe.c_str()), 0);
+  EXPECT_NEAR(nlohmann::json::parse(slurp(result))["primal_objective"].get<double>(), 1.0, 1e-7);
+  const fs::path alone = scratch() / "alone";
+  fs::create_directories(alone);
+  fs::copy_file(front, alone / "trailercert-sdp", fs::copy_options::overwrite_existing);
+  CliRun missing = run(handed, (alone / "trailercert-sdp").string());
+  EXPECT_EQ(missing.code, 127);
+  EXPECT_NE(missing.err.find("cannot be run"), std::string::npos) << missing.err;
+  EXPECT_TRUE(missing.out.empty());
+  EXPECT_EQ(run(kept, (alone / "trailercert-sdp").string()).code, 0);
+  fs::copy_file(front, alone / fs::path(full).filename(), fs::copy_options::overwrite_existing);
+  CliRun itself = run(handed, "timeout 30 " + (alone / "trailercert-sdp").string());
+  EXPECT_EQ(itself.code, 127);  // timeout's 124 if it executed itself on
+  EXPECT_NE(itself.err.find("handed over already (TRAILERCERT_SDP_HANDED_OVER is set)"), std::string::npos) << itself.err;
+  EXPECT_TRUE(itself.out.empty());
+}
+}  // namespace
+
 #ifdef TRAILERCERT_SDP_FRONT_BLAS
+namespace {
+// The front end's result against the full executable's: bit for bit where the machine's BLAS
+// is the OpenBLAS release whose archive the front end links (tests/cli/CMakeLists.txt,
+// TRAILERCERT_SDP_FRONT_SAME_BLAS; its single-threaded archive and the threaded library on one
+// thread run the same kernels), else the same status and objectives.
+void expect_full_result(const CliRun& own, const CliRun& full, const std::string& what) {
+  EXPECT_EQ(own.code, full.code) << what << own.err << full.err;
+#ifdef TRAILERCERT_SDP_FRONT_SAME_BLAS
+  EXPECT_EQ(untimed(own.out), untimed(full.out)) << what;
+#else
+  const nlohmann::json a = nlohmann::json::parse(own.out), b = nlohmann::json::parse(full.out);
+  EXPECT_EQ(a["status"], b["status"]) << what;
+  for (const char* key : {"primal_objective", "dual_objective"})
+    EXPECT_NEAR(a[key].get<double>(), b[key].get<double>(), 1e-6 * (1 + std::fabs(b[key].get<double>()))) << what << key;
+#endif
+}
+}  // namespace
+
 // The static trailercert-sdp with OpenBLAS linked in (tools/CMakeLists.txt,
 // TRAILERCERT_SDP_FRONT_BLAS) solves every problem itself but those that factor their Schur
 // complement by CHOLMOD, which it hands to trailercert-sdp-full with the same arguments; its
@@ -210,9 +256,8 @@ TEST(Cli, SdpStaticFrontEndHandsOverWhatNeedsCholmod) {
     CliRun own = run(args + " --json --verbose", front);
     ASSERT_EQ(own.code, 0) << args << own.err;
     EXPECT_EQ(own.err.find("handing over"), std::string::npos) << args << own.err;
-    const nlohmann::json expected = untimed(run(args + " --json", full).out);
-    EXPECT_EQ(untimed(own.out), expected) << args;
-    EXPECT_NEAR(expected["primal_objective"].get<double>(), 1.0, 1e-7) << args;
+    expect_full_result(own, run(args + " --json", full), args);
+    EXPECT_NEAR(nlohmann::json::parse(own.out)["primal_objective"].get<double>(), 1.0, 1e-7) << args;
   }
   // CHOLMOD on request: handed over before the file is read, with --verbose saying so, silent
   // without.  In extended precision alone there is no CHOLMOD: the front end solves it.
@@ -220,27 +265,40 @@ TEST(Cli, SdpStaticFrontEndHandsOverWhatNeedsCholmod) {
   CliRun sparse = run(small.string() + " --json --verbose --linear-solver sparse", front);
   ASSERT_EQ(sparse.code, 0) << sparse.err;
   EXPECT_NE(sparse.err.find("this problem asks for CHOLMOD: handing over to"), std::string::npos) << sparse.err;
-  const nlohmann::json sparse_expected = untimed(run(small.string() + " --json --linear-solver sparse", full).out);
-  EXPECT_EQ(sparse_expected["schur_complement"], "sparse");
-  EXPECT_EQ(untimed(sparse.out), sparse_expected);
+  const CliRun sparse_full = run(small.string() + " --json --linear-solver sparse", full);
+  EXPECT_EQ(nlohmann::json::parse(sparse_full.out)["schur_complement"], "sparse");
+  EXPECT_EQ(untimed(sparse.out), untimed(sparse_full.out));  // the full executable's own run
   EXPECT_EQ(run(small.string() + " --json --linear-solver sparse", front).err, "");
   CliRun sparse_extended = run(small.string() + " --json --verbose --linear-solver sparse --precision extended", front);
   EXPECT_EQ(sparse_extended.code, 0) << sparse_extended.err;
   EXPECT_EQ(sparse_extended.err.find("handing over"), std::string::npos) << sparse_extended.err;
-  // The automatic choice of CHOLMOD (250 variables, a diagonal Schur complement): the first
-  // CHOLMOD call hands over, and the solve starts again in the full executable.
+  // The automatic choice of CHOLMOD (250 variables, a diagonal Schur complement): handed over
+  // after the parse (sdp::may_choose_sparse_schur), and, with that check left out, at the
+  // solver's first CHOLMOD call, the solve starting again in the full executable.
   std::ostringstream lp;  // min Σ xᵢ s.t. xᵢ ≥ 1, an LP block of 250
   lp << "250\n1\n-250\n";
   for (int i = 0; i < 250; ++i) lp << "1.0 ";
   lp << "\n";
   for (int i = 1; i <= 250; ++i) lp << "0 1 " << i << ' ' << i << " 1.0\n" << i << " 1 " << i << ' ' << i << " 1.0\n";
   const fs::path diagonal = write_file("diagonal250.dat-s", lp.str());
-  CliRun chosen = run(diagonal.string() + " --json", front);
+  const CliRun chosen_full = run(diagonal.string() + " --json", full);
+  EXPECT_EQ(nlohmann::json::parse(chosen_full.out)["schur_complement"], "sparse");
+  CliRun chosen = run(diagonal.string() + " --json --verbose", front);
   ASSERT_EQ(chosen.code, 0) << chosen.err;
-  EXPECT_NE(chosen.err.find("the solver called cholmod_"), std::string::npos) << chosen.err;
-  const nlohmann::json chosen_expected = untimed(run(diagonal.string() + " --json", full).out);
-  EXPECT_EQ(chosen_expected["schur_complement"], "sparse");
-  EXPECT_EQ(untimed(chosen.out), chosen_expected);
+  EXPECT_NE(chosen.err.find("this problem's Schur complement is sparse, for CHOLMOD: handing over to"), std::string::npos)
+      << chosen.err;
+  EXPECT_EQ(untimed(chosen.out), untimed(chosen_full.out));  // the full executable's own run
+  CliRun at_call = run(diagonal.string() + " --json --verbose", "TRAILERCERT_SDP_FRONT_SOLVE_ALL=1 " + front);
+  ASSERT_EQ(at_call.code, 0) << at_call.err;
+  EXPECT_NE(at_call.err.find("the solver called cholmod_start, which this static executable leaves to the full one: handing over to"),
+            std::string::npos)
+      << at_call.err;
+  EXPECT_EQ(untimed(at_call.out), untimed(chosen_full.out));
+  for (const std::string& prefix : {std::string(), std::string("TRAILERCERT_SDP_FRONT_SOLVE_ALL=1 ")}) {
+    CliRun quiet = run(diagonal.string() + " --json", prefix + front);  // silent without --verbose
+    EXPECT_EQ(quiet.err, "") << prefix;
+    EXPECT_EQ(untimed(quiet.out), untimed(chosen_full.out)) << prefix;
+  }
   // Every SDPLIB file (when the folder is there): none handed over, each result the full
   // executable's (OpenBLAS on one thread in both: the single-threaded archive's sums).
   if (fs::is_directory(TRAILERCERT_SDPLIB_DIR)) {
@@ -250,30 +308,12 @@ TEST(Cli, SdpStaticFrontEndHandsOverWhatNeedsCholmod) {
       ++files;
       CliRun own = run(entry.path().string() + " --json --verbose", front);
       EXPECT_EQ(own.err.find("handing over"), std::string::npos) << entry.path() << own.err;
-      EXPECT_EQ(untimed(own.out), untimed(run(entry.path().string() + " --json", full).out)) << entry.path();
+      expect_full_result(own, run(entry.path().string() + " --json", full), entry.path().string());
     }
     EXPECT_GT(files, 0);
   }
-  // A pipe cannot be read twice: the full executable reads it whole.
-  const fs::path piped = scratch() / "piped.json";
-  const std::string pipe = "cat " + small.string() + " | " + front + " /dev/stdin --json > " + piped.string();
-  ASSERT_EQ(std::system(pipe.c_str()), 0);
-  EXPECT_NEAR(nlohmann::json::parse(slurp(piped))["primal_objective"].get<double>(), 1.0, 1e-7);
-  // Without the full executable beside it: the reason, and the loader's exit code for a missing library.
-  const fs::path alone = scratch() / "alone";
-  fs::create_directories(alone);
-  fs::copy_file(front, alone / "trailercert-sdp", fs::copy_options::overwrite_existing);
-  CliRun missing = run(small.string() + " --json --linear-solver sparse", (alone / "trailercert-sdp").string());
-  EXPECT_EQ(missing.code, 127);
-  EXPECT_NE(missing.err.find("cannot be run"), std::string::npos) << missing.err;
-  EXPECT_TRUE(missing.out.empty());
-  EXPECT_EQ(run(eigenvalue_problem(64).string() + " --json", (alone / "trailercert-sdp").string()).code, 0);
-  // The front end installed under the full executable's name too: it stops, not executing itself on.
-  fs::copy_file(front, alone / fs::path(full).filename(), fs::copy_options::overwrite_existing);
-  CliRun itself = run(small.string() + " --json --linear-solver sparse", "timeout 30 " + (alone / "trailercert-sdp").string());
-  EXPECT_EQ(itself.code, 127);  // timeout's 124 if it executed itself on
-  EXPECT_NE(itself.err.find("handed over already (TRAILERCERT_SDP_HANDED_OVER is set)"), std::string::npos) << itself.err;
-  EXPECT_TRUE(itself.out.empty());
+  expect_sound_installation(front, full, small, small.string() + " --json --linear-solver sparse",
+                            eigenvalue_problem(64).string() + " --json");
 }
 #else
 // The static trailercert-sdp (tools/trailercert-sdp/hand_over.hpp) solves what needs no BLAS,
@@ -306,7 +346,7 @@ TEST(Cli, SdpStaticFrontEndHandsOverWhatNeedsBlas) {
   EXPECT_EQ(untimed(extended.out), untimed(run(large.string() + " --json --precision extended", full).out));
   // The trampolines' own hand-over, at the solver's first BLAS call, when the header check is
   // left out: the solve starts again in the full executable, with the same result.
-  CliRun trampoline = run(large.string() + " --json", "TRAILERCERT_SDP_FRONT_SOLVE_ALL=1 " + front);
+  CliRun trampoline = run(large.string() + " --json --verbose", "TRAILERCERT_SDP_FRONT_SOLVE_ALL=1 " + front);
   ASSERT_EQ(trampoline.code, 0) << trampoline.err;
   EXPECT_NE(trampoline.err.find("the solver called d"), std::string::npos) << trampoline.err;
   EXPECT_NE(trampoline.err.find("which this static executable leaves to the full one: handing over to"), std::string::npos)
@@ -349,30 +389,11 @@ TEST(Cli, SdpStaticFrontEndHandsOverWhatNeedsBlas) {
     EXPECT_GT(kept, 0);
   }
   // CHOLMOD, left out of the front end, likewise.
-  CliRun cholmod = run(small.string() + " --json --linear-solver sparse", "TRAILERCERT_SDP_FRONT_SOLVE_ALL=1 " + front);
+  CliRun cholmod = run(small.string() + " --json --verbose --linear-solver sparse", "TRAILERCERT_SDP_FRONT_SOLVE_ALL=1 " + front);
   ASSERT_EQ(cholmod.code, 0) << cholmod.err;
   EXPECT_NE(cholmod.err.find("the solver called cholmod_"), std::string::npos) << cholmod.err;
   EXPECT_EQ(untimed(cholmod.out), untimed(run(small.string() + " --json --linear-solver sparse", full).out));
-  // A pipe cannot be read twice: the full executable reads it whole.
-  const fs::path piped = scratch() / "piped.json";
-  const std::string pipe = "cat " + small.string() + " | " + front + " /dev/stdin --json > " + piped.string();
-  ASSERT_EQ(std::system(pipe.c_str()), 0);
-  EXPECT_NEAR(nlohmann::json::parse(slurp(piped))["primal_objective"].get<double>(), 1.0, 1e-7);
-  // Without the full executable beside it: the reason, and the loader's exit code for a missing library.
-  const fs::path alone = scratch() / "alone";
-  fs::create_directories(alone);
-  fs::copy_file(front, alone / "trailercert-sdp", fs::copy_options::overwrite_existing);
-  CliRun missing = run(large.string() + " --json", (alone / "trailercert-sdp").string());
-  EXPECT_EQ(missing.code, 127);
-  EXPECT_NE(missing.err.find("cannot be run"), std::string::npos) << missing.err;
-  EXPECT_TRUE(missing.out.empty());
-  EXPECT_EQ(run(small.string() + " --json", (alone / "trailercert-sdp").string()).code, 0);
-  // The front end installed under the full executable's name too: it stops, not executing itself on.
-  fs::copy_file(front, alone / fs::path(full).filename(), fs::copy_options::overwrite_existing);
-  CliRun itself = run(large.string() + " --json", "timeout 30 " + (alone / "trailercert-sdp").string());
-  EXPECT_EQ(itself.code, 127);  // timeout's 124 if it executed itself on
-  EXPECT_NE(itself.err.find("handed over already (TRAILERCERT_SDP_HANDED_OVER is set)"), std::string::npos) << itself.err;
-  EXPECT_TRUE(itself.out.empty());
+  expect_sound_installation(front, full, small, large.string() + " --json", small.string() + " --json");
 }
 #endif  // TRAILERCERT_SDP_FRONT_BLAS
 #endif

@@ -711,5 +711,53 @@ TEST(SdpSolver, OnlyLargeShapesMayUseTheSystemLibraries) {
   EXPECT_TRUE(may_use_system_libraries({500, {{BlockKind::psd, 100}}}, standard));
 }
 
+// may_choose_sparse_schur says before the solve what the solver's set-up chooses
+// (Info::sparse_schur): CHOLMOD for many small blocks that couple few variables each, from 200
+// variables on; dense for one block that couples them all or below 200.
+TEST(SdpSolver, SparseSchurPredicateIsTheSolversChoice) {
+  // min Σ xₖ s.t. xₖ I + x₍ₖ₊₁₎ E − I ⪰ 0 for k = 1..K, blocks of 3×3: M is tridiagonal.
+  auto chain = [](int blocks) {
+    Problem p;
+    p.num_variables = blocks + 1;
+    p.blocks.assign(static_cast<std::size_t>(blocks), {BlockKind::psd, 3});
+    p.c = Eigen::VectorXd::Ones(blocks + 1);
+    for (int k = 0; k < blocks; ++k) {  // block k (0-based) holds F₍ₖ₊₁₎ and F₍ₖ₊₂₎
+      for (int i = 0; i < 3; ++i) p.add(0, k, i, i, 1.0), p.add(k + 1, k, i, i, 1.0);
+      p.add(k + 2, k, 0, 1, 0.5), p.add(k + 2, k, 1, 2, 0.5), p.add(k + 2, k, 0, 0, 0.2);
+    }
+    return p;
+  };
+  // min Σ xᵢ s.t. Σ xᵢ Eᵢᵢ + (0.1 on the off-diagonal) ⪰ I, one block of order n that couples all n.
+  auto coupled = [](int n) {
+    Problem p;
+    p.num_variables = n;
+    p.blocks = {{BlockKind::psd, n}};
+    p.c = Eigen::VectorXd::Ones(n);
+    for (int i = 0; i < n; ++i) {
+      p.add(0, 0, i, i, 1.0);
+      p.add(i + 1, 0, i, i, 1.0);
+      if (i + 1 < n) p.add(i + 1, 0, i, i + 1, 0.1);
+    }
+    return p;
+  };
+  Settings settings;
+  settings.max_iterations = 2;  // the choice is made at the set-up
+  for (const Problem& p : {chain(300), chain(198), coupled(210)}) {
+    const bool predicted = may_choose_sparse_schur(p, settings);
+    EXPECT_EQ(predicted, solve(p, settings).info.sparse_schur) << p.num_variables;
+  }
+  EXPECT_TRUE(may_choose_sparse_schur(chain(300), settings));
+  EXPECT_FALSE(may_choose_sparse_schur(chain(198), settings));  // 199 variables
+  EXPECT_FALSE(may_choose_sparse_schur(coupled(210), settings));
+  Settings sparse = settings;
+  sparse.linear_solver = LinearSolver::sparse;
+  EXPECT_TRUE(may_choose_sparse_schur(coupled(4), sparse));
+  Settings dense = settings;
+  dense.linear_solver = LinearSolver::dense;
+  EXPECT_FALSE(may_choose_sparse_schur(chain(300), dense));
+  sparse.precision = Precision::extended;  // the Schur complement is always dense there
+  EXPECT_FALSE(may_choose_sparse_schur(chain(300), sparse));
+}
+
 }  // namespace
 }  // namespace trailercert::sdp

@@ -2,10 +2,11 @@
 // handing the run over to trailercert-sdp-full. The solver factors a Schur complement by
 // CHOLMOD only in double precision, when told to (--linear-solver sparse), or from 200
 // variables on when the Schur complement's pattern is sparse enough. The front end hands a
-// request over before solving; without OpenBLAS linked in, it hands over every problem of 200
-// variables or more too (sdp::may_use_system_libraries), and these are never reached; with
-// it, the automatic choice reaches cholmod_start while the solver is set up, before its first
-// iteration, and the run goes on in the full executable from there. Leaving CHOLMOD, its
+// request over before solving, and every problem of 200 variables or more too without OpenBLAS
+// linked in (sdp::may_use_system_libraries), with it those for which the solver will choose
+// CHOLMOD (sdp::may_choose_sparse_schur), after the parse; so these are not reached there.
+// Should the solver's choice differ from that prediction, cholmod_start hands over while the
+// solver is set up, before its first iteration. Leaving CHOLMOD, its
 // orderings and the OpenMP runtime out of the front end saves their start-up (0.1 ms on
 // truss1) and 0.5 MB of its executable. The declarations come from cholmod.h itself, so that
 // a changed signature fails to compile.

@@ -1,6 +1,7 @@
-// The one routine of GCC's Fortran runtime that the static front end's OpenBLAS archive calls
-// (tools/CMakeLists.txt, TRAILERCERT_SDP_FRONT_BLAS): its Fortran LAPACK builds the option
-// strings it passes to ILAENV (SIDE // TRANS in DORMQR, DORMTR and the like) by this routine.
+// The one routine of GCC's Fortran runtime that the LAPACK routines the solver calls need from
+// the static front end's OpenBLAS archive (tools/CMakeLists.txt, TRAILERCERT_SDP_FRONT_BLAS):
+// they build the option strings they pass to ILAENV (SIDE // TRANS in DORMTR, DORMQL, DORMQR)
+// by it. (Other routines of the archive, which the solver does not call, need _gfortran_etime.)
 //
 // Why not libgfortran.a: its constructor opens the preconnected units and its destructor closes
 // them, and in a static executable that destructor called a null function (the weak thread

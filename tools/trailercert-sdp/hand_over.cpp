@@ -19,9 +19,12 @@ namespace trailercert::cli {
 
 namespace {
 std::vector<char*> command_line;  // argv, null-terminated
+bool verbose = false;             // --verbose: a hand-over from inside the solver says why
 }  // namespace
 
 void remember_command_line(int argc, char** argv) { command_line.assign(argv, argv + argc + 1); }
+
+void remember_verbosity(bool say_why) { verbose = say_why; }
 
 void hand_over(const char* reason, bool say_why) {
   // The full executable sits next to this one (the build tree and the installed bin/ alike):
@@ -62,5 +65,5 @@ void hand_over(const char* reason, bool say_why) {
 // static front end.
 extern "C" [[noreturn]] void trailercert_sdp_hand_over(const char* routine) {
   const std::string reason = std::string("the solver called ") + routine + ", which this static executable leaves to the full one";
-  trailercert::cli::hand_over(reason.c_str(), true);
+  trailercert::cli::hand_over(reason.c_str(), trailercert::cli::verbose);
 }

@@ -11,9 +11,9 @@
 //   Debian's libopenblas-serial-dev is installed), BLAS and LAPACK are linked in: no library
 //   is opened at all, which also saves the 3 ms that opening the shared OpenBLAS costs. Only
 //   CHOLMOD (and METIS, its ordering) is left out. A problem that asks for it
-//   (--linear-solver sparse) is handed over before the file is read; one for which the solver
-//   chooses it reaches a CHOLMOD routine of cholmod_hand_over.cpp while it is set up, which
-//   hands over then.
+//   (--linear-solver sparse) is handed over before the file is read, one for which the solver
+//   will choose it (sdp::may_choose_sparse_schur) after the parse. Should the solver call a
+//   CHOLMOD routine anyway, that routine (cholmod_hand_over.cpp) hands over.
 // - Without it, the front end solves only the problems that never call those libraries and
 //   hands every other one, before reading more than its header, to the full executable. Which
 //   problems those are is the solver's to say (sdp::may_use_system_libraries). If the solver
@@ -34,6 +34,10 @@ inline constexpr const char* kHandedOverVariable = "TRAILERCERT_SDP_HANDED_OVER"
 
 // Keeps the command line for hand_over (main calls it first).
 void remember_command_line(int argc, char** argv);
+
+// Whether a hand-over from inside the solver (a routine the front end leaves out) writes its
+// reason to stderr: with --verbose, as the hand-overs before the solve do.
+void remember_verbosity(bool say_why);
 
 // Replaces the process by trailercert-sdp-full with the remembered command line; `reason` is
 // written to stderr first when `say_why`. Does not return: when the full executable cannot be

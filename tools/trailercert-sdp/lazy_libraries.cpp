@@ -11,7 +11,8 @@
 // solver library and the static CHOLMOD archive call. Each one opens its library by soname
 // (TRAILERCERT_LAZY_BLAS and friends, read from the libraries found at configure time) on its
 // first call, looks up the real function and forwards to it. So a machine's BLAS alternative is
-// honoured as with an ordinary link. A routine missing from this list (a newer SuiteSparse may
+// honoured as with an ordinary link (by trailercert-sdp-full, where the static front end has
+// OpenBLAS linked in: hand_over.hpp). A routine missing from this list (a newer SuiteSparse may
 // call another) would not fail the link: --as-needed would quietly bring the shared library
 // back. The test SdpExecutable.LoadsNoBlasLapackOrMetisAtStartUp (ldd) catches that.
 //

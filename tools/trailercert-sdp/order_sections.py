@@ -87,8 +87,9 @@ def main():
     ap.add_argument("--out", default=os.path.join(here, "hot-sections.txt"))
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 2)
     args = ap.parse_args()
-    # The full executable where the static front end hands large problems to it (hand_over.hpp):
-    # it solves every file itself, and both are laid out by the same list.
+    # The full executable where there is a static front end (hand_over.hpp): it solves every
+    # file itself, and both are laid out by the same list (the front end's OpenBLAS, an archive
+    # compiled elsewhere, is not in it).
     exe = os.path.join(args.build, "tools", "trailercert-sdp-full")
     if not os.access(exe, os.X_OK):
         exe = os.path.join(args.build, "tools", "trailercert-sdp")

@@ -97,6 +97,7 @@ int run_sdp_solve(const SdpSolveOptions& o) {
   // solve itself.  A pipe or device cannot be read twice: the full executable takes it whole.
   // TRAILERCERT_SDP_FRONT_SOLVE_ALL (tests/cli) leaves the hand-over to the routines that the
   // front end lacks, at their first call.
+  remember_verbosity(o.verbose);
   if (!std::getenv("TRAILERCERT_SDP_FRONT_SOLVE_ALL")) {
     std::error_code status_unknown;
     const auto status = std::filesystem::status(o.file, status_unknown);
@@ -132,6 +133,14 @@ int run_sdp_solve(const SdpSolveOptions& o) {
     std::cerr << "error: " << e.what() << '\n';
     return kBadInput;
   }
+#if defined(TRAILERCERT_SDP_STATIC_FRONT) && defined(TRAILERCERT_SDP_FRONT_BLAS)
+  // CHOLMOD chosen by the solver: handed over before the set-up (the CHOLMOD routines would
+  // hand over at its first call anyway), which saves the set-up's part of the work done twice
+  // (a chain of 600 blocks of 3×3: 4.0 ms to the hand-over instead of 6.1; from the header
+  // alone it would be 1.7 ms, but only the parsed problem tells a sparse M from a dense one).
+  if (!std::getenv("TRAILERCERT_SDP_FRONT_SOLVE_ALL") && sdp::may_choose_sparse_schur(problem, settings))
+    hand_over("this problem's Schur complement is sparse, for CHOLMOD", o.verbose);
+#endif
   back_heap_with_huge_pages(expected_solve_bytes(problem));
   const sdp::Result r = sdp::solve(problem, settings, o.verbose ? &std::cerr : nullptr);
   const sdp::Info& info = r.info;

@@ -1983,6 +1983,40 @@ bool may_use_system_libraries(const Shape& shape, const Settings& settings) {
   return shape.num_variables >= std::min<Eigen::Index>(detail::kLapackSchurOrder, detail::kSparseSchurVariables);
 }
 
+bool may_choose_sparse_schur(const Problem& problem, const Settings& settings) {
+  if (!detail::kSystemLibraries || settings.precision == Precision::extended) return false;  // dense on Eigen
+  if (settings.linear_solver != LinearSolver::automatic) return settings.linear_solver == LinearSolver::sparse;
+  const int m = problem.num_variables;
+  if (m < detail::kSparseSchurVariables) return false;
+  // The variables (F₀ left out) of each PSD block and of each LP entry, whose pairs are M's
+  // pattern: Solver::setup's rule, on the problem as given.
+  std::vector<int> group_of(problem.blocks.size(), 0);
+  int groups = 0;
+  for (std::size_t k = 0; k < problem.blocks.size(); ++k) {
+    group_of[k] = groups;
+    groups += problem.blocks[k].kind == BlockKind::psd ? 1 : problem.blocks[k].dim;
+  }
+  std::vector<std::vector<int>> variables(static_cast<std::size_t>(groups));
+  for (const Entry& e : problem.entries) {
+    if (e.value == 0.0 || e.matrix == 0) continue;
+    const bool psd = problem.blocks[static_cast<std::size_t>(e.block)].kind == BlockKind::psd;
+    variables[static_cast<std::size_t>(group_of[static_cast<std::size_t>(e.block)] + (psd ? 0 : e.row))].push_back(e.matrix - 1);
+  }
+  const double dense_enough = settings.sparse_density_threshold * 0.5 * double(m) * double(m + 1);
+  std::vector<std::pair<int, int>> pattern;
+  for (auto& group : variables) {
+    std::sort(group.begin(), group.end());
+    group.erase(std::unique(group.begin(), group.end()), group.end());
+    const double pairs = 0.5 * double(group.size()) * double(group.size() + 1);
+    if (pairs >= dense_enough) return false;  // one group decides, before any pair is listed
+    for (std::size_t a = 0; a < group.size(); ++a)
+      for (std::size_t c = a; c < group.size(); ++c) pattern.emplace_back(group[a], group[c]);
+  }
+  std::sort(pattern.begin(), pattern.end());
+  pattern.erase(std::unique(pattern.begin(), pattern.end()), pattern.end());
+  return double(pattern.size()) < dense_enough;
+}
+
 Result solve(const Problem& problem, const Settings& settings, std::ostream* log) {
   std::string why;
   if (!settings.IsValid(&why)) throw std::invalid_argument("invalid SDP settings: " + why);

@@ -216,8 +216,18 @@ Result solve(const Problem& problem, const Settings& settings = {}, std::ostream
 // LAPACK or by CHOLMOD, whose supernodal factorization and ordering use them) or CHOLMOD by
 // request (LinearSolver::sparse).  The
 // standalone trailercert-sdp, linked fully statically, hands such problems to the executable
-// that can load those libraries (docs/cli.md); the rest never touch them.
+// that can load those libraries when it has no BLAS of its own (docs/cli.md); the rest never
+// touch them.
 bool may_use_system_libraries(const Shape& shape, const Settings& settings);
+
+// Whether solving `problem` with these settings may factor its Schur complement by CHOLMOD:
+// on request (LinearSolver::sparse), or, from 200 variables on, where the automatic choice
+// finds M's pattern (the pairs of variables that share a PSD block or an LP entry) sparser than
+// Settings::sparse_density_threshold; never in extended precision alone.  The solver's own
+// rule, applied to the problem as given: a facial reduction before the solve can only make M
+// smaller.  The static trailercert-sdp with OpenBLAS linked in hands these problems over
+// after the parse, before the solver is set up (docs/cli.md).
+bool may_choose_sparse_schur(const Problem& problem, const Settings& settings);
 
 // The six DIMACS errors (Info::dimacs) of a candidate (x, Z, Y) for `problem`.  An LP block's
 // matrices are read as the diagonal matrices they are (its λmin is its smallest diagonal entry).
