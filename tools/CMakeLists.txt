@@ -147,13 +147,10 @@ if(TRAILERCERT_STATIC_SDP_TOOL AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT 
                        PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/openblas-serial NO_DEFAULT_PATH)
           if(TRAILERCERT_SERIAL_OPENBLAS_ARCHIVE)
             # Every routine the solver calls (dense_lapack.cpp), linked statically with the
-            # runtime routine alone; checked again when the archive or that file changes.
+            # runtime routine alone; checked again when the archive (its path or time) or the
+            # check's source changes.
             file(READ trailercert-sdp/fortran_runtime.cpp fortran_runtime)
-            string(SHA256 checked "${TRAILERCERT_SERIAL_OPENBLAS_ARCHIVE}${fortran_runtime}")
-            if(NOT checked STREQUAL "${TRAILERCERT_SERIAL_OPENBLAS_CHECKED}")
-              unset(TRAILERCERT_HAS_STATIC_SERIAL_OPENBLAS CACHE)
-              set(TRAILERCERT_SERIAL_OPENBLAS_CHECKED "${checked}" CACHE INTERNAL "what TRAILERCERT_HAS_STATIC_SERIAL_OPENBLAS was checked with")
-            endif()
+            set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS trailercert-sdp/fortran_runtime.cpp)
             set(routines dgemm_ dsyrk_ dsyr2k_ dtrmm_ dtrsv_ dsymv_ dtrsm_ dpotrf_ dpotri_ dsyevd_)
             set(declarations "")
             set(calls "")
@@ -161,10 +158,16 @@ if(TRAILERCERT_STATIC_SDP_TOOL AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT 
               string(APPEND declarations "extern \"C\" void ${routine}();\n")
               string(APPEND calls " ${routine}();")
             endforeach()
+            set(check_source "${fortran_runtime}\n${declarations}int main(int argc, char**) { if (argc > 5) {${calls} } }")
+            file(TIMESTAMP "${TRAILERCERT_SERIAL_OPENBLAS_ARCHIVE}" archive_time "%s" UTC)
+            string(SHA256 checked "${TRAILERCERT_SERIAL_OPENBLAS_ARCHIVE} ${archive_time} ${check_source}")
+            if(NOT checked STREQUAL "${TRAILERCERT_SERIAL_OPENBLAS_CHECKED}")
+              unset(TRAILERCERT_HAS_STATIC_SERIAL_OPENBLAS CACHE)
+              set(TRAILERCERT_SERIAL_OPENBLAS_CHECKED "${checked}" CACHE INTERNAL "what TRAILERCERT_HAS_STATIC_SERIAL_OPENBLAS was checked with")
+            endif()
             set(CMAKE_REQUIRED_LINK_OPTIONS -static)
             set(CMAKE_REQUIRED_LIBRARIES "${TRAILERCERT_SERIAL_OPENBLAS_ARCHIVE}" Threads::Threads)
-            check_cxx_source_compiles("${fortran_runtime}\n${declarations}int main(int argc, char**) { if (argc > 5) {${calls} } }"
-                                      TRAILERCERT_HAS_STATIC_SERIAL_OPENBLAS)
+            check_cxx_source_compiles("${check_source}" TRAILERCERT_HAS_STATIC_SERIAL_OPENBLAS)
             unset(CMAKE_REQUIRED_LIBRARIES)
             unset(CMAKE_REQUIRED_LINK_OPTIONS)
             if(TRAILERCERT_HAS_STATIC_SERIAL_OPENBLAS)

@@ -16,19 +16,28 @@ if(sdp_front)
   get_property(sdp_front_blas GLOBAL PROPERTY TRAILERCERT_SDP_FRONT_BLAS)
   if(sdp_front_blas)  # OpenBLAS linked into the front end (TRAILERCERT_SDP_FRONT_BLAS)
     target_compile_definitions(test_cli PRIVATE TRAILERCERT_SDP_FRONT_BLAS)
-    # The front end's results are bit for bit the full executable's where the BLAS the latter
-    # loads (libblas.so.3 beside the BLAS found, through Debian's alternatives) is an OpenBLAS of
-    # the archive's release (libopenblasp-r0.3.21.so against libopenblas-r0.3.21.a).
+    # The front end's results are bit for bit the full executable's where the BLAS and LAPACK
+    # the latter loads (the sonames its trampolines open, beside the BLAS found, through
+    # Debian's alternatives) are one OpenBLAS of the archive's release (libopenblasp-r0.3.21.so
+    # against libopenblas-r0.3.21.a).
+    get_property(lazy_sonames GLOBAL PROPERTY TRAILERCERT_SDP_TOOL_LAZY)
+    list(GET lazy_sonames 0 blas_soname)
+    list(GET lazy_sonames 1 lapack_soname)
     list(GET BLAS_LIBRARIES 0 blas_library)
     get_filename_component(blas_directory "${blas_library}" DIRECTORY)
-    get_filename_component(runtime_blas "${blas_directory}/libblas.so.3" REALPATH)
+    get_filename_component(runtime_blas "${blas_directory}/${blas_soname}" REALPATH)
+    get_filename_component(runtime_lapack "${blas_directory}/${lapack_soname}" REALPATH)
     get_filename_component(runtime_directory "${runtime_blas}" DIRECTORY)
+    get_filename_component(lapack_directory "${runtime_lapack}" DIRECTORY)
     get_filename_component(runtime_openblas "${runtime_directory}/libopenblas.so.0" REALPATH)
+    if(NOT lapack_directory STREQUAL runtime_directory)
+      set(runtime_openblas "")  # LAPACK from elsewhere
+    endif()
     get_filename_component(archive_openblas "${TRAILERCERT_SERIAL_OPENBLAS_ARCHIVE}" REALPATH)
     get_filename_component(runtime_name "${runtime_openblas}" NAME)
     get_filename_component(archive_name "${archive_openblas}" NAME)
     set(release_pattern "^libopenblas[a-z]*-(r[0-9][0-9.]*)\\.(so|a)$")
-    if(EXISTS "${runtime_openblas}" AND runtime_name MATCHES "${release_pattern}")
+    if(runtime_openblas AND EXISTS "${runtime_openblas}" AND runtime_name MATCHES "${release_pattern}")
       set(runtime_release "${CMAKE_MATCH_1}")
       if(archive_name MATCHES "${release_pattern}" AND CMAKE_MATCH_1 STREQUAL runtime_release)
         target_compile_definitions(test_cli PRIVATE TRAILERCERT_SDP_FRONT_SAME_BLAS)

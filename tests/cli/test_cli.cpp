@@ -368,9 +368,9 @@ TEST(Cli, SdpStaticFrontEndHandsOverWhatNeedsBlas) {
   const fs::path face = write_file("face-armed.dat-s", "2\n1\n2\n0.0 1.0\n0 1 1 1 1.0\n0 1 2 2 -1.0\n1 1 1 1 1.0\n2 1 1 1 1.0\n2 1 2 2 1.0\n");
   for (const std::string& below : {eigenvalue_problem(63).string(), lp_variables(199), lp_variables(300) + " --precision extended",
                                    face.string(), face.string() + " --precision extended"}) {
-    CliRun armed = run(below + " --json", "TRAILERCERT_SDP_FRONT_SOLVE_ALL=1 " + front);
+    CliRun armed = run(below + " --json --verbose", "TRAILERCERT_SDP_FRONT_SOLVE_ALL=1 " + front);
     EXPECT_EQ(armed.code, 0) << below << armed.err;
-    EXPECT_EQ(armed.err, "") << below;
+    EXPECT_EQ(armed.err.find("handing over"), std::string::npos) << below << armed.err;  // said with --verbose
   }
   // Every SDPLIB file (when the folder is there) that the front end keeps: no library call when armed.
   if (fs::is_directory(TRAILERCERT_SDPLIB_DIR)) {
@@ -383,7 +383,7 @@ TEST(Cli, SdpStaticFrontEndHandsOverWhatNeedsBlas) {
               .err.find("handing over") != std::string::npos)
         continue;
       ++kept;
-      CliRun armed = run(entry.path().string() + " --json", "TRAILERCERT_SDP_FRONT_SOLVE_ALL=1 " + front);
+      CliRun armed = run(entry.path().string() + " --json --verbose", "TRAILERCERT_SDP_FRONT_SOLVE_ALL=1 " + front);
       EXPECT_EQ(armed.err.find("handing over"), std::string::npos) << entry.path() << armed.err;
     }
     EXPECT_GT(kept, 0);

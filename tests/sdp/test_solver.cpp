@@ -740,12 +740,45 @@ TEST(SdpSolver, SparseSchurPredicateIsTheSolversChoice) {
     }
     return p;
   };
+  // min Σ xᵢ s.t. xᵢ ≥ 1, the n entries split over two LP blocks (merged by the solver), with a
+  // PSD block that couples the first `coupled_too` variables.
+  auto lp = [](int n, int coupled_too) {
+    Problem p;
+    p.num_variables = n;
+    p.blocks = {{BlockKind::lp, n / 2}, {BlockKind::lp, n - n / 2}, {BlockKind::psd, 1}};
+    p.c = Eigen::VectorXd::Ones(n);
+    for (int i = 0; i < n; ++i) {
+      const int block = i < n / 2 ? 0 : 1, row = i < n / 2 ? i : i - n / 2;
+      p.add(0, block, row, row, 1.0), p.add(i + 1, block, row, row, 1.0);
+    }
+    p.add(0, 2, 0, 0, -1.0);
+    for (int i = 0; i < coupled_too; ++i) p.add(i + 1, 2, 0, 0, 1.0);
+    return p;
+  };
+  // The chain with zero-valued entries of every variable in its first block: skipped, M stays
+  // tridiagonal.
+  Problem zeros = chain(300);
+  for (int k = 3; k <= 301; ++k) zeros.add(k, 0, 2, 2, 0.0);
+  // Many blocks, each coupling 40 of 210 variables (820 pairs, below the 4 431 of a dense M):
+  // no single block decides, their union does.
+  Problem overlapping;
+  overlapping.num_variables = 210;
+  overlapping.c = Eigen::VectorXd::Ones(210);
+  for (int k = 0; k < 30; ++k) {
+    overlapping.blocks.push_back({BlockKind::psd, 1});
+    overlapping.add(0, k, 0, 0, -1.0);
+    for (int j = 0; j < 40; ++j) overlapping.add((7 * k + 13 * j) % 210 + 1, k, 0, 0, 1.0);
+  }
   Settings settings;
   settings.max_iterations = 2;  // the choice is made at the set-up
-  for (const Problem& p : {chain(300), chain(198), coupled(210)}) {
+  for (const Problem& p : {chain(300), chain(198), coupled(210), lp(250, 0), lp(250, 250), zeros, overlapping}) {
     const bool predicted = may_choose_sparse_schur(p, settings);
-    EXPECT_EQ(predicted, solve(p, settings).info.sparse_schur) << p.num_variables;
+    EXPECT_EQ(predicted, solve(p, settings).info.sparse_schur) << p.num_variables << " variables, " << p.blocks.size() << " blocks";
   }
+  EXPECT_TRUE(may_choose_sparse_schur(lp(250, 0), settings));
+  EXPECT_FALSE(may_choose_sparse_schur(lp(250, 250), settings));
+  EXPECT_TRUE(may_choose_sparse_schur(zeros, settings));
+  EXPECT_FALSE(may_choose_sparse_schur(overlapping, settings));
   EXPECT_TRUE(may_choose_sparse_schur(chain(300), settings));
   EXPECT_FALSE(may_choose_sparse_schur(chain(198), settings));  // 199 variables
   EXPECT_FALSE(may_choose_sparse_schur(coupled(210), settings));

@@ -1985,8 +1985,9 @@ bool may_use_system_libraries(const Shape& shape, const Settings& settings) {
 
 bool may_choose_sparse_schur(const Problem& problem, const Settings& settings) {
   if (!detail::kSystemLibraries || settings.precision == Precision::extended) return false;  // dense on Eigen
-  if (settings.linear_solver != LinearSolver::automatic) return settings.linear_solver == LinearSolver::sparse;
   const int m = problem.num_variables;
+  if (m == 0) return false;  // nothing to factor
+  if (settings.linear_solver != LinearSolver::automatic) return settings.linear_solver == LinearSolver::sparse;
   if (m < detail::kSparseSchurVariables) return false;
   // The variables (F₀ left out) of each PSD block and of each LP entry, whose pairs are M's
   // pattern: Solver::setup's rule, on the problem as given.
@@ -2003,18 +2004,26 @@ bool may_choose_sparse_schur(const Problem& problem, const Settings& settings) {
     variables[static_cast<std::size_t>(group_of[static_cast<std::size_t>(e.block)] + (psd ? 0 : e.row))].push_back(e.matrix - 1);
   }
   const double dense_enough = settings.sparse_density_threshold * 0.5 * double(m) * double(m + 1);
-  std::vector<std::pair<int, int>> pattern;
+  // One group decides, before any pair is listed.
   for (auto& group : variables) {
     std::sort(group.begin(), group.end());
     group.erase(std::unique(group.begin(), group.end()), group.end());
-    const double pairs = 0.5 * double(group.size()) * double(group.size() + 1);
-    if (pairs >= dense_enough) return false;  // one group decides, before any pair is listed
+    if (0.5 * double(group.size()) * double(group.size() + 1) >= dense_enough) return false;
+  }
+  // The pairs, their repeats removed whenever the list grows past 2·dense_enough, so that the
+  // list never holds much more than that whatever the groups' overlap.
+  std::vector<std::pair<int, int>> pattern;
+  auto distinct = [&] {
+    std::sort(pattern.begin(), pattern.end());
+    pattern.erase(std::unique(pattern.begin(), pattern.end()), pattern.end());
+    return double(pattern.size()) < dense_enough;
+  };
+  for (const auto& group : variables) {
     for (std::size_t a = 0; a < group.size(); ++a)
       for (std::size_t c = a; c < group.size(); ++c) pattern.emplace_back(group[a], group[c]);
+    if (double(pattern.size()) >= 2 * dense_enough && !distinct()) return false;
   }
-  std::sort(pattern.begin(), pattern.end());
-  pattern.erase(std::unique(pattern.begin(), pattern.end()), pattern.end());
-  return double(pattern.size()) < dense_enough;
+  return distinct();
 }
 
 Result solve(const Problem& problem, const Settings& settings, std::ostream* log) {

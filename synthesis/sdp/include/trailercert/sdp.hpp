@@ -223,10 +223,12 @@ bool may_use_system_libraries(const Shape& shape, const Settings& settings);
 // Whether solving `problem` with these settings may factor its Schur complement by CHOLMOD:
 // on request (LinearSolver::sparse), or, from 200 variables on, where the automatic choice
 // finds M's pattern (the pairs of variables that share a PSD block or an LP entry) sparser than
-// Settings::sparse_density_threshold; never in extended precision alone.  The solver's own
-// rule, applied to the problem as given: a facial reduction before the solve can only make M
-// smaller.  The static trailercert-sdp with OpenBLAS linked in hands these problems over
-// after the parse, before the solver is set up (docs/cli.md).
+// Settings::sparse_density_threshold; never in extended precision alone, nor without
+// variables.  The set-up's rule, applied to the problem as given (a valid one: validate()):
+// after a facial reduction (Settings::facial_reduction) the solver decides on a problem with
+// fewer variables and blocks, and may decide otherwise.  The static trailercert-sdp with
+// OpenBLAS linked in hands these problems over after the parse, before the solver is set up
+// (docs/cli.md); a sparse M it did not predict it hands over at the first CHOLMOD call.
 bool may_choose_sparse_schur(const Problem& problem, const Settings& settings);
 
 // The six DIMACS errors (Info::dimacs) of a candidate (x, Z, Y) for `problem`.  An LP block's
