@@ -105,8 +105,8 @@ int run_sdp_solve(const SdpSolveOptions& o) {
       hand_over("not a regular file", o.verbose);
 #ifdef TRAILERCERT_SDP_FRONT_BLAS
     // BLAS and LAPACK are linked in; only CHOLMOD is not.  Requested, it is known before the
-    // file is read (an extended-precision solve alone has no CHOLMOD).  The automatic choice of
-    // a sparse Schur complement is made after the parse: its first CHOLMOD call hands over then.
+    // file is read (an extended-precision solve alone has no CHOLMOD); the automatic choice of
+    // a sparse Schur complement needs the parsed problem (below).
     if (settings.linear_solver == sdp::LinearSolver::sparse && settings.precision != sdp::Precision::extended)
       hand_over("this problem asks for CHOLMOD", o.verbose);
 #else
