@@ -19,14 +19,14 @@ namespace trailercert::cli {
 
 namespace {
 std::vector<char*> command_line;  // argv, null-terminated
-bool verbose = false;             // --verbose: a hand-over from inside the solver says why
+bool verbose = false;             // --verbose: a hand-over says why
 }  // namespace
 
 void remember_command_line(int argc, char** argv) { command_line.assign(argv, argv + argc + 1); }
 
 void remember_verbosity(bool say_why) { verbose = say_why; }
 
-void hand_over(const char* reason, bool say_why) {
+void hand_over(const char* reason) {
   // The full executable sits next to this one (the build tree and the installed bin/ alike):
   // found by /proc/self/exe, else by argv[0] when that names a path, else on PATH.
   std::string self(4096, '\0');
@@ -44,7 +44,7 @@ void hand_over(const char* reason, bool say_why) {
     std::_Exit(127);
   }
   setenv(kHandedOverVariable, "1", 1);
-  if (say_why) std::cerr << "trailercert-sdp: " << reason << ": handing over to " << full << '\n';
+  if (verbose) std::cerr << "trailercert-sdp: " << reason << ": handing over to " << full << '\n';
   std::cout.flush();
   std::cerr.flush();
   std::fflush(nullptr);
@@ -65,5 +65,5 @@ void hand_over(const char* reason, bool say_why) {
 // static front end.
 extern "C" [[noreturn]] void trailercert_sdp_hand_over(const char* routine) {
   const std::string reason = std::string("the solver called ") + routine + ", which this static executable leaves to the full one";
-  trailercert::cli::hand_over(reason.c_str(), trailercert::cli::verbose);
+  trailercert::cli::hand_over(reason.c_str());
 }

@@ -35,14 +35,13 @@ inline constexpr const char* kHandedOverVariable = "TRAILERCERT_SDP_HANDED_OVER"
 // Keeps the command line for hand_over (main calls it first).
 void remember_command_line(int argc, char** argv);
 
-// Whether a hand-over from inside the solver (a routine the front end leaves out) writes its
-// reason to stderr: with --verbose, as the hand-overs before the solve do.
+// Whether a hand-over writes its reason to stderr (--verbose); set before the first one.
 void remember_verbosity(bool say_why);
 
 // Replaces the process by trailercert-sdp-full with the remembered command line; `reason` is
-// written to stderr first when `say_why`. Does not return: when the full executable cannot be
-// run, the reason goes to stderr and the process ends with 127 (docs/cli.md), as for a library
-// that cannot be loaded.
-[[noreturn]] void hand_over(const char* reason, bool say_why);
+// written to stderr first with --verbose (remember_verbosity). Does not return: when the full
+// executable cannot be run, the reason goes to stderr and the process ends with 127
+// (docs/cli.md), as for a library that cannot be loaded.
+[[noreturn]] void hand_over(const char* reason);
 
 }  // namespace trailercert::cli

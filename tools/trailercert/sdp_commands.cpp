@@ -102,13 +102,13 @@ int run_sdp_solve(const SdpSolveOptions& o) {
     std::error_code status_unknown;
     const auto status = std::filesystem::status(o.file, status_unknown);
     if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
-      hand_over("not a regular file", o.verbose);
+      hand_over("not a regular file");
 #ifdef TRAILERCERT_SDP_FRONT_BLAS
     // BLAS and LAPACK are linked in; only CHOLMOD is not.  Requested, it is known before the
     // file is read (an extended-precision solve alone has no CHOLMOD); the automatic choice of
     // a sparse Schur complement needs the parsed problem (below).
     if (settings.linear_solver == sdp::LinearSolver::sparse && settings.precision != sdp::Precision::extended)
-      hand_over("this problem asks for CHOLMOD", o.verbose);
+      hand_over("this problem asks for CHOLMOD");
 #else
     // Only what needs no BLAS, LAPACK or METIS, read from the file's header; a header it
     // cannot read is the parse's to report.
@@ -117,7 +117,7 @@ int run_sdp_solve(const SdpSolveOptions& o) {
       needs_libraries = sdp::may_use_system_libraries(sdp::read_sdpa_shape(o.file), settings);
     } catch (const sdp::FormatError&) {
     }
-    if (needs_libraries) hand_over("this problem may call BLAS, LAPACK or METIS", o.verbose);
+    if (needs_libraries) hand_over("this problem may call BLAS, LAPACK or METIS");
 #endif
   }
 #endif
@@ -139,7 +139,7 @@ int run_sdp_solve(const SdpSolveOptions& o) {
   // (a chain of 600 blocks of 3×3: 4.0 ms to the hand-over instead of 6.1; from the header
   // alone it would be 1.7 ms, but only the parsed problem tells a sparse M from a dense one).
   if (!std::getenv("TRAILERCERT_SDP_FRONT_SOLVE_ALL") && sdp::may_choose_sparse_schur(problem, settings))
-    hand_over("this problem's Schur complement is sparse, for CHOLMOD", o.verbose);
+    hand_over("this problem's Schur complement is sparse, for CHOLMOD");
 #endif
   back_heap_with_huge_pages(expected_solve_bytes(problem));
   const sdp::Result r = sdp::solve(problem, settings, o.verbose ? &std::cerr : nullptr);

@@ -205,6 +205,36 @@ namespace detail {
 inline namespace TRAILERCERT_SDP_PRECISION {
 namespace {
 
+// The pattern of the Schur complement M, its pairs (i ≤ j) that may be nonzero, where it is
+// sparse enough for CHOLMOD.  `groups`: the variables (F₀ left out) of each PSD block and of
+// each LP entry; M(i, j) may be nonzero where i and j share a group.  None when M has
+// `dense_enough` distinct pairs: decided by a group's size alone where one has that many, before
+// any pair is listed (theta2's one block would list and sort 124 000 pairs, 2 MiB, to learn what
+// its size says), and with the list's repeats removed whenever it grows past twice that, so
+// that it never holds much more.  dense_enough = ∞: the pattern whatever its density.  Sorts
+// each group and removes its repeats.  Solver::setup's choice, and may_choose_sparse_schur's.
+std::optional<std::vector<std::pair<int, int>>> sparse_schur_pattern(std::vector<std::vector<int>>& groups,
+                                                                      double dense_enough) {
+  for (auto& group : groups) {
+    std::sort(group.begin(), group.end());
+    group.erase(std::unique(group.begin(), group.end()), group.end());
+    if (0.5 * double(group.size()) * double(group.size() + 1) >= dense_enough) return std::nullopt;
+  }
+  std::vector<std::pair<int, int>> pattern;
+  auto distinct = [&] {
+    std::sort(pattern.begin(), pattern.end());
+    pattern.erase(std::unique(pattern.begin(), pattern.end()), pattern.end());
+    return double(pattern.size()) < dense_enough;
+  };
+  for (const auto& group : groups) {
+    for (std::size_t a = 0; a < group.size(); ++a)
+      for (std::size_t c = a; c < group.size(); ++c) pattern.emplace_back(group[a], group[c]);
+    if (double(pattern.size()) >= 2 * dense_enough && !distinct()) return std::nullopt;
+  }
+  if (!distinct()) return std::nullopt;
+  return pattern;
+}
+
 // A PSD block's terms (BlockTerms) and its share of the iteration.
 struct PsdBlock : BlockTerms {
   Mat F0;  // F₀ on this block, dense (fixed)
@@ -517,22 +547,31 @@ void Solver::setup() {
   }
   for (auto& row : lp_.rows) std::sort(row.begin(), row.end());
 
-  // Each block's routes and svec form (BlockTerms::plan), and the Schur complement's pattern
-  // where the sparse factorization may be chosen (below 200 variables it is dense in any case).
-  const Real full_pairs = 0.5 * Real(m_) * Real(m_ + 1);
-  const Real dense_enough = settings_.sparse_density_threshold * full_pairs;
-  bool may_be_sparse = settings_.linear_solver == LinearSolver::sparse ||
-                       (settings_.linear_solver == LinearSolver::automatic && m_ >= kSparseSchurVariables);
-  // The pairs of one block's terms are distinct entries of the pattern (one term per block and
-  // variable), so a block with enough of them decides for the dense M before the pattern is
-  // listed: theta2's one block would list and sort 124 000 pairs (2 MiB, some 500 first-touched
-  // pages) to learn what its term count already says.  The same decision as from the pattern.
-  if (may_be_sparse && settings_.linear_solver == LinearSolver::automatic)
-    for (const auto& terms : by_var) {
-      const auto variables = std::count_if(terms.begin(), terms.end(), [&](const Term& t) { return t.var < m_; });
-      if (0.5 * Real(variables) * Real(variables + 1) >= dense_enough) may_be_sparse = false;
-    }
+  // Dense or sparse Schur complement, and the sparse one's pattern (below 200 variables M is
+  // dense in any case, unless CHOLMOD is asked for).
+  const bool forced_sparse = settings_.linear_solver == LinearSolver::sparse;
+  const bool may_be_sparse =
+      forced_sparse || (settings_.linear_solver == LinearSolver::automatic && m_ >= kSparseSchurVariables);
   std::vector<std::pair<int, int>> pattern;
+  bool sparse = false;
+  if (may_be_sparse) {
+    std::vector<std::vector<int>> groups;
+    groups.reserve(by_var.size() + lp_.rows.size());
+    for (const auto& terms : by_var) {  // one term per block and variable
+      auto& group = groups.emplace_back();
+      for (const Term& t : terms)
+        if (t.var < m_) group.push_back(t.var);
+    }
+    for (const auto& row : lp_.rows) {
+      auto& group = groups.emplace_back();
+      for (const auto& [var, value] : row)
+        if (var < m_) group.push_back(var);
+    }
+    const double dense_enough = settings_.sparse_density_threshold * (0.5 * double(m_) * double(m_ + 1));
+    if (auto listed = sparse_schur_pattern(groups, forced_sparse ? std::numeric_limits<double>::infinity() : dense_enough))
+      pattern = std::move(*listed), sparse = true;
+  }
+  // Each block's routes and svec form (BlockTerms::plan).
   for (std::size_t k = 0; k < psd_.size(); ++k) {
     PsdBlock& b = psd_[k];
     b.terms = std::move(by_var[k]);
@@ -541,26 +580,7 @@ void Solver::setup() {
       if (t.var == m_) add_term(t, 1.0, b.F0);
     b.plan();
     block_schur_.reserve(b);
-    if (!may_be_sparse) continue;
-    for (std::size_t a = 0; a < b.terms.size(); ++a)
-      for (std::size_t c = a; c < b.terms.size(); ++c)
-        if (b.terms[a].var < m_ && b.terms[c].var < m_)
-          pattern.emplace_back(std::min(b.terms[a].var, b.terms[c].var), std::max(b.terms[a].var, b.terms[c].var));
   }
-  if (may_be_sparse)
-    for (const auto& row : lp_.rows)
-      for (std::size_t a = 0; a < row.size(); ++a)
-        for (std::size_t c = a; c < row.size(); ++c)
-          if (row[c].first < m_) pattern.emplace_back(row[a].first, row[c].first);
-  std::sort(pattern.begin(), pattern.end());
-  pattern.erase(std::unique(pattern.begin(), pattern.end()), pattern.end());
-
-  // Dense or sparse Schur complement.
-  bool sparse = false;
-  if (settings_.linear_solver == LinearSolver::sparse)
-    sparse = true;
-  else if (settings_.linear_solver == LinearSolver::automatic)
-    sparse = may_be_sparse && Real(pattern.size()) < dense_enough;
   schur_ = std::make_unique<detail::SchurSystem>(m_, sparse, pattern);
   sparse_schur_ = schur_->sparse();
   // Where each pair of a block's terms (a, c ≥ a) adds its Schur entry (Term::positions): an
@@ -1989,8 +2009,8 @@ bool may_choose_sparse_schur(const Problem& problem, const Settings& settings) {
   if (m == 0) return false;  // nothing to factor
   if (settings.linear_solver != LinearSolver::automatic) return settings.linear_solver == LinearSolver::sparse;
   if (m < detail::kSparseSchurVariables) return false;
-  // The variables (F₀ left out) of each PSD block and of each LP entry, whose pairs are M's
-  // pattern: Solver::setup's rule, on the problem as given.
+  // The variables (F₀ left out) of each PSD block and of each LP entry, as Solver::setup
+  // groups them, on the problem as given.
   std::vector<int> group_of(problem.blocks.size(), 0);
   int groups = 0;
   for (std::size_t k = 0; k < problem.blocks.size(); ++k) {
@@ -2003,27 +2023,8 @@ bool may_choose_sparse_schur(const Problem& problem, const Settings& settings) {
     const bool psd = problem.blocks[static_cast<std::size_t>(e.block)].kind == BlockKind::psd;
     variables[static_cast<std::size_t>(group_of[static_cast<std::size_t>(e.block)] + (psd ? 0 : e.row))].push_back(e.matrix - 1);
   }
-  const double dense_enough = settings.sparse_density_threshold * 0.5 * double(m) * double(m + 1);
-  // One group decides, before any pair is listed.
-  for (auto& group : variables) {
-    std::sort(group.begin(), group.end());
-    group.erase(std::unique(group.begin(), group.end()), group.end());
-    if (0.5 * double(group.size()) * double(group.size() + 1) >= dense_enough) return false;
-  }
-  // The pairs, their repeats removed whenever the list grows past 2·dense_enough, so that the
-  // list never holds much more than that whatever the groups' overlap.
-  std::vector<std::pair<int, int>> pattern;
-  auto distinct = [&] {
-    std::sort(pattern.begin(), pattern.end());
-    pattern.erase(std::unique(pattern.begin(), pattern.end()), pattern.end());
-    return double(pattern.size()) < dense_enough;
-  };
-  for (const auto& group : variables) {
-    for (std::size_t a = 0; a < group.size(); ++a)
-      for (std::size_t c = a; c < group.size(); ++c) pattern.emplace_back(group[a], group[c]);
-    if (double(pattern.size()) >= 2 * dense_enough && !distinct()) return false;
-  }
-  return distinct();
+  const double dense_enough = settings.sparse_density_threshold * (0.5 * double(m) * double(m + 1));
+  return detail::sparse_schur_pattern(variables, dense_enough).has_value();
 }
 
 Result solve(const Problem& problem, const Settings& settings, std::ostream* log) {
